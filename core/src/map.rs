@@ -1,0 +1,211 @@
+//! The team's shared knowledge of the maze: each cell `Unknown`, `Free` or `Wall`, plus
+//! which cells hold an agent.
+//!
+//! The outer ring is known to be wall from the start (SPEC section 1). Counters of known and
+//! unknown interior cells are kept up to date so coverage is O(1).
+
+use crate::grid::{Cell, Dims, Grid, MAX_CELLS, Terrain};
+
+const KNOWN: u8 = 1;
+const WALL: u8 = 2;
+const AGENT: u8 = 4;
+
+/// What the team knows of one cell.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Knowledge {
+    /// Not seen yet.
+    Unknown,
+    /// Seen free.
+    Free,
+    /// Seen wall (or on the outer ring).
+    Wall,
+}
+
+/// The known map with capacity `CELLS`.
+#[derive(Clone, Debug)]
+pub struct KnownMap<const CELLS: usize> {
+    dims: Dims,
+    cells: [u8; CELLS],
+    unknown_interior: u32,
+}
+
+impl<const CELLS: usize> KnownMap<CELLS> {
+    const CAPACITY_OK: () = assert!(CELLS > 0 && CELLS <= MAX_CELLS, "CELLS must be 1..=65535");
+
+    /// A map of `dims` where only the outer ring is known (as wall), or `None` if `dims`
+    /// exceeds the capacity.
+    pub fn new(dims: Dims) -> Option<Self> {
+        let () = Self::CAPACITY_OK;
+        if dims.len() > CELLS {
+            return None;
+        }
+        let mut m = KnownMap {
+            dims,
+            cells: [0; CELLS],
+            unknown_interior: dims.interior_len() as u32,
+        };
+        for c in dims.cells() {
+            if dims.is_ring(c) {
+                m.cells[c.index()] = KNOWN | WALL;
+            }
+        }
+        Some(m)
+    }
+
+    /// The map's dimensions.
+    pub const fn dims(&self) -> Dims {
+        self.dims
+    }
+
+    /// What is known of `c`.
+    #[inline]
+    pub fn knowledge(&self, c: Cell) -> Knowledge {
+        let b = self.cells[c.index()];
+        if b & KNOWN == 0 {
+            Knowledge::Unknown
+        } else if b & WALL != 0 {
+            Knowledge::Wall
+        } else {
+            Knowledge::Free
+        }
+    }
+
+    /// True if `c` is not known yet.
+    #[inline]
+    pub fn is_unknown(&self, c: Cell) -> bool {
+        self.cells[c.index()] & KNOWN == 0
+    }
+
+    /// True if `c` is known to be a wall.
+    #[inline]
+    pub fn is_wall(&self, c: Cell) -> bool {
+        self.cells[c.index()] & WALL != 0
+    }
+
+    /// True if an agent stands on `c`.
+    #[inline]
+    pub fn is_occupied(&self, c: Cell) -> bool {
+        self.cells[c.index()] & AGENT != 0
+    }
+
+    /// True if a search may enter `c`: not a known wall, and, if `agents_block`, not occupied.
+    #[inline]
+    pub fn is_passable(&self, c: Cell, agents_block: bool) -> bool {
+        let b = self.cells[c.index()];
+        let mask = if agents_block { WALL | AGENT } else { WALL };
+        b & mask == 0
+    }
+
+    /// Records the true terrain of `c`. Returns true if the cell was unknown before.
+    #[inline]
+    pub fn learn(&mut self, c: Cell, t: Terrain) -> bool {
+        let b = &mut self.cells[c.index()];
+        let was_unknown = *b & KNOWN == 0;
+        *b = (*b & AGENT) | KNOWN | if t == Terrain::Wall { WALL } else { 0 };
+        if was_unknown && !self.dims.is_ring(c) {
+            self.unknown_interior -= 1;
+        }
+        was_unknown
+    }
+
+    /// Marks or clears an agent on `c`.
+    #[inline]
+    pub fn set_occupied(&mut self, c: Cell, occupied: bool) {
+        let b = &mut self.cells[c.index()];
+        if occupied {
+            *b |= AGENT;
+        } else {
+            *b &= !AGENT;
+        }
+    }
+
+    /// Number of interior cells still unknown.
+    pub const fn unknown_count(&self) -> usize {
+        self.unknown_interior as usize
+    }
+
+    /// Number of interior cells known.
+    pub const fn known_interior(&self) -> usize {
+        self.dims.interior_len() - self.unknown_interior as usize
+    }
+
+    /// Coverage: known interior cells / interior cells (1 for a grid without interior).
+    pub fn coverage(&self) -> f64 {
+        let n = self.dims.interior_len();
+        if n == 0 {
+            1.0
+        } else {
+            self.known_interior() as f64 / n as f64
+        }
+    }
+
+    /// True when every interior cell is known.
+    pub const fn is_complete(&self) -> bool {
+        self.unknown_interior == 0
+    }
+
+    /// Unknown cells in row-major order (the set `U` of SPEC section 5).
+    pub fn unknown_cells(&self) -> impl Iterator<Item = Cell> + '_ {
+        self.dims.cells().filter(|&c| self.is_unknown(c))
+    }
+
+    /// Number of known cells of the whole grid, ring included (HEDAC's `S`).
+    pub fn known_count(&self) -> usize {
+        self.dims.len() - self.unknown_interior as usize
+    }
+
+    /// Number of known interior cells whose value matches `truth`.
+    pub fn matching_interior(&self, truth: &Grid<CELLS>) -> usize {
+        self.dims
+            .cells()
+            .filter(|&c| !self.dims.is_ring(c))
+            .filter(|&c| match self.knowledge(c) {
+                Knowledge::Unknown => false,
+                Knowledge::Free => truth.terrain(c) == Terrain::Free,
+                Knowledge::Wall => truth.terrain(c) == Terrain::Wall,
+            })
+            .count()
+    }
+
+    /// The published code's map quality: 1 minus the cells where the map, with unknown read
+    /// as wall, differs from the truth, over all cells.
+    pub fn published_map_quality(&self, truth: &Grid<CELLS>) -> f64 {
+        let wrong = self
+            .dims
+            .cells()
+            .filter(|&c| {
+                let known_free = self.knowledge(c) == Knowledge::Free;
+                known_free != truth.is_free(c)
+            })
+            .count();
+        1.0 - wrong as f64 / self.dims.len() as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ring_is_known_wall_and_counts_track() {
+        let d = Dims::new(4, 5).unwrap();
+        let mut m: KnownMap<20> = KnownMap::new(d).unwrap();
+        assert_eq!(m.unknown_count(), 6);
+        assert_eq!(m.knowledge(d.cell(0, 2).unwrap()), Knowledge::Wall);
+        let c = d.cell(1, 1).unwrap();
+        assert!(m.learn(c, Terrain::Free));
+        assert!(!m.learn(c, Terrain::Free));
+        assert_eq!(m.unknown_count(), 5);
+        m.set_occupied(c, true);
+        assert!(!m.is_passable(c, true));
+        assert!(m.is_passable(c, false));
+        assert_eq!(m.knowledge(c), Knowledge::Free);
+        assert!(m.is_occupied(c));
+        assert_eq!(m.unknown_cells().count(), 5);
+    }
+
+    #[test]
+    fn oversize_is_rejected() {
+        assert!(KnownMap::<10>::new(Dims::new(4, 4).unwrap()).is_none());
+    }
+}

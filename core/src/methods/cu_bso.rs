@@ -1,0 +1,105 @@
+//! `cu_bso` — Bautin, Simonin and Charpillet 2011 (SPEC section 5).
+//!
+//! Every round each agent takes the unknown cell for which the fewest other agents are
+//! closer, ties broken by its own smallest finite distance. Distances ignore agents; one
+//! breadth-first search per agent fills a table. Path: rule SNEW on the planning grid.
+
+use crate::grid::Cell;
+use crate::methods::{Method, MethodKind, goal_step};
+use crate::search::{Bfs, Blocking, INF, PathRule};
+use crate::sense::AgentId;
+use crate::team::Team;
+
+/// Bautin et al.'s minimum-position assignment. Holds the agents-by-cells distance table.
+#[derive(Clone, Debug)]
+pub struct CuBso<const CELLS: usize, const AGENTS: usize> {
+    table: [[u16; CELLS]; AGENTS],
+}
+
+impl<const CELLS: usize, const AGENTS: usize> Default for CuBso<CELLS, AGENTS> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const CELLS: usize, const AGENTS: usize> CuBso<CELLS, AGENTS> {
+    /// A method with an empty table.
+    pub const fn new() -> Self {
+        CuBso {
+            table: [[INF; CELLS]; AGENTS],
+        }
+    }
+}
+
+/// Fills row `k` of `table` with agent `k`'s distances, agents not blocking.
+pub(crate) fn fill_table<const CELLS: usize, const AGENTS: usize>(
+    team: &Team<CELLS, AGENTS>,
+    bfs: &mut Bfs<CELLS>,
+    table: &mut [[u16; CELLS]],
+) {
+    for (k, row) in table.iter_mut().enumerate().take(team.len()) {
+        bfs.run_into(team.map(), team.position(k), Blocking::NoAgents, row);
+    }
+}
+
+impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuBso<CELLS, AGENTS> {
+    fn kind(&self) -> MethodKind {
+        MethodKind::CuBso
+    }
+
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, _initial: bool) {
+        if team.map().unknown_count() == 0 {
+            return;
+        }
+        let n = team.len();
+        fill_table(team, bfs, &mut self.table);
+        let table = &self.table[..n];
+        for i in 0..n {
+            let p = |j: usize| -> usize {
+                let own = table[i][j];
+                table
+                    .iter()
+                    .enumerate()
+                    .filter(|&(k, row)| k != i && row[j] < own)
+                    .count()
+            };
+            let mut min_p = usize::MAX;
+            let mut count = 0;
+            let mut first = None;
+            for c in team.map().unknown_cells() {
+                let pj = p(c.index());
+                if pj < min_p {
+                    (min_p, count, first) = (pj, 1, Some(c));
+                } else if pj == min_p {
+                    count += 1;
+                }
+            }
+            let goal = if count == 1 {
+                first
+            } else {
+                let mut best = INF;
+                let mut goal = None;
+                for c in team.map().unknown_cells() {
+                    let cost = table[i][c.index()];
+                    if cost < best && p(c.index()) == min_p {
+                        best = cost;
+                        goal = Some(c);
+                    }
+                }
+                goal
+            };
+            if let Some(g) = goal {
+                team.set_goal(i, g);
+            }
+        }
+    }
+
+    fn next_cell(
+        &mut self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        bfs: &mut Bfs<CELLS>,
+    ) -> Option<Cell> {
+        goal_step(team, agent, bfs, PathRule::Snew)
+    }
+}

@@ -1,0 +1,85 @@
+//! `cu_jgr` — cost-utility of Julia, Gil and Reinoso 2012 (SPEC section 5).
+//!
+//! Each agent keeps its goal or takes the reachable unknown cell with the greatest
+//! `Unex(a) / (pi R^2) - lambda * L(a) / Lmax`, where `L` is the distance plus one. Path: LEX.
+
+use core::f64::consts::PI;
+
+use crate::grid::Cell;
+use crate::methods::{Method, MethodKind, goal_step};
+use crate::search::{Bfs, Blocking, INF, PathRule};
+use crate::sense::{AgentId, unex};
+use crate::team::Team;
+
+/// The paper's lambda for cu_jgr.
+pub const DEFAULT_LAMBDA: f64 = 0.8;
+
+/// Julia et al.'s cost-utility.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CuJgr {
+    lambda: f64,
+}
+
+impl Default for CuJgr {
+    fn default() -> Self {
+        CuJgr::new(DEFAULT_LAMBDA)
+    }
+}
+
+impl CuJgr {
+    /// cu_jgr with the given lambda.
+    pub const fn new(lambda: f64) -> Self {
+        CuJgr { lambda }
+    }
+}
+
+impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuJgr {
+    fn kind(&self) -> MethodKind {
+        MethodKind::CuJgr
+    }
+
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+        if team.map().unknown_count() == 0 {
+            return;
+        }
+        let range = team.view_range();
+        let area = PI * f64::from(range) * f64::from(range);
+        for i in 0..team.len() {
+            if team.keeps_goal(i, initial) {
+                continue;
+            }
+            let at = team.position(i);
+            bfs.run(team.map(), at, Blocking::Agents, None);
+            let dist = bfs.dist();
+            let reachable = || {
+                team.map()
+                    .unknown_cells()
+                    .filter(|c| dist[c.index()] != INF)
+            };
+            let l_max = reachable().map(|c| dist[c.index()] as u32 + 1).max();
+            let mut goal = at;
+            if let Some(l_max) = l_max {
+                let mut best = -1.0;
+                for a in reachable() {
+                    let l = dist[a.index()] as u32 + 1;
+                    let score = f64::from(unex(team.map(), a, range)) / area
+                        - self.lambda * (f64::from(l) / f64::from(l_max));
+                    if score > best {
+                        best = score;
+                        goal = a;
+                    }
+                }
+            }
+            team.set_goal(i, goal);
+        }
+    }
+
+    fn next_cell(
+        &mut self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        bfs: &mut Bfs<CELLS>,
+    ) -> Option<Cell> {
+        goal_step(team, agent, bfs, PathRule::Lex)
+    }
+}

@@ -1,0 +1,96 @@
+//! `cu_mnm` — cost-utility of Marjovi et al. 2009 (SPEC section 5).
+//!
+//! Among the nearest unknown cells, an agent takes the first with the greatest sum of
+//! Manhattan distances to the *other* agents. Its shortest path breaks ties at random with the
+//! caller's random source (the published A* breaks them in hash order), so no trace is exact.
+
+use rand_core::Rng;
+
+use crate::grid::Cell;
+use crate::methods::nf::nearest_unknown;
+use crate::methods::{Method, MethodKind};
+use crate::search::{Bfs, Blocking, INF, closer_neighbours};
+use crate::sense::AgentId;
+use crate::team::Team;
+use crate::util::below;
+
+/// Marjovi et al.'s cost-utility, with random path ties drawn from `R`.
+#[derive(Clone, Debug)]
+pub struct CuMnm<R> {
+    rng: R,
+}
+
+impl<R: Rng> CuMnm<R> {
+    /// cu_mnm drawing its path ties from `rng`.
+    pub const fn new(rng: R) -> Self {
+        CuMnm { rng }
+    }
+}
+
+impl<const CELLS: usize, const AGENTS: usize, R: Rng> Method<CELLS, AGENTS> for CuMnm<R> {
+    fn kind(&self) -> MethodKind {
+        MethodKind::CuMnm
+    }
+
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+        if team.map().unknown_count() == 0 {
+            return;
+        }
+        let dims = team.dims();
+        for i in 0..team.len() {
+            if team.keeps_goal(i, initial) {
+                continue;
+            }
+            let at = team.position(i);
+            bfs.run(team.map(), at, Blocking::Agents, None);
+            let mut goal = at;
+            if let Some((_, min, _)) = nearest_unknown(team, bfs, |_| true) {
+                let dist = bfs.dist();
+                let mut best: i64 = -1;
+                for k in team
+                    .map()
+                    .unknown_cells()
+                    .filter(|c| dist[c.index()] == min)
+                {
+                    let utility: u32 = team
+                        .positions()
+                        .iter()
+                        .enumerate()
+                        .filter(|&(j, _)| j != i)
+                        .map(|(_, &p)| dims.manhattan(k, p))
+                        .sum();
+                    if i64::from(utility) > best {
+                        best = i64::from(utility);
+                        goal = k;
+                    }
+                }
+            }
+            team.set_goal(i, goal);
+        }
+    }
+
+    fn next_cell(
+        &mut self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        bfs: &mut Bfs<CELLS>,
+    ) -> Option<Cell> {
+        let start = team.position(agent);
+        let goal = team.goals()[agent];
+        if goal == start {
+            return None;
+        }
+        bfs.run(team.map(), start, Blocking::Agents, Some(goal));
+        let dims = team.dims();
+        let dist = bfs.dist();
+        if dist[goal.index()] == INF {
+            return None;
+        }
+        let mut cur = goal;
+        while dist[cur.index()] > 1 {
+            let options = closer_neighbours(&dims, dist, cur);
+            cur = *options.get(below(&mut self.rng, options.len() as u32) as usize)?;
+        }
+        Some(cur)
+    }
+}

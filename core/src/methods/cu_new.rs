@@ -1,0 +1,140 @@
+//! `cu_new` — the paper's method, New-CU-DIFFGOAL-PATH (SPEC section 5).
+//!
+//! Among the nearest cells still free to be chosen, an agent takes the one with the best
+//! normalised sum of Manhattan distances to the whole team plus `lambda` times the unexplored
+//! cells seen along the rule-SNEW path to it. Agents do not share goals while there are at
+//! least as many unknown cells as agents. Path: rule SNEW.
+
+use heapless::Vec;
+
+use crate::grid::Cell;
+use crate::methods::nf::nearest_unknown;
+use crate::methods::{Method, MethodKind, goal_step};
+use crate::search::{Bfs, Blocking, INF, PathRule, walk_back};
+use crate::sense::{AgentId, unex};
+use crate::team::Team;
+
+/// The paper's lambda.
+pub const DEFAULT_LAMBDA: f64 = 0.2;
+
+/// The paper's cost-utility method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CuNew {
+    lambda: f64,
+}
+
+impl Default for CuNew {
+    fn default() -> Self {
+        CuNew::new(DEFAULT_LAMBDA)
+    }
+}
+
+impl CuNew {
+    /// cu_new with the given lambda.
+    pub const fn new(lambda: f64) -> Self {
+        CuNew { lambda }
+    }
+
+    /// The lambda in use.
+    pub const fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// `choose(agent, R)`: `bfs` holds the agent's distances; `reserved` are the cells not in R.
+    fn choose<const CELLS: usize, const AGENTS: usize>(
+        &self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        bfs: &Bfs<CELLS>,
+        reserved: &[Cell],
+    ) -> Cell {
+        let at = team.position(agent);
+        let in_r = |c: Cell| !reserved.contains(&c);
+        let Some((first, min, count)) = nearest_unknown(team, bfs, in_r) else {
+            return at;
+        };
+        if count == 1 {
+            return first;
+        }
+        let dims = team.dims();
+        let dist = bfs.dist();
+        let range = team.view_range();
+        let nearest = || {
+            team.map()
+                .unknown_cells()
+                .filter(move |&c| dist[c.index()] == min && in_r(c))
+        };
+        let mnm = |k: Cell| -> u32 { team.positions().iter().map(|&p| dims.manhattan(k, p)).sum() };
+        let jgr = |k: Cell| -> u32 {
+            let mut sum = 0;
+            walk_back(&dims, dist, k, PathRule::Snew, |x| {
+                sum += unex(team.map(), x, range)
+            });
+            sum
+        };
+        let (mut max_mnm, mut max_jgr) = (0u32, 0u32);
+        for k in nearest() {
+            max_mnm = max_mnm.max(mnm(k));
+            max_jgr = max_jgr.max(jgr(k));
+        }
+        let norm = |v: u32, max: u32| if max == 0 { 0.0 } else { v as f64 / max as f64 };
+        let mut best = -1.0;
+        let mut goal = first;
+        for k in nearest() {
+            let score = norm(mnm(k), max_mnm) + self.lambda * norm(jgr(k), max_jgr);
+            if score > best {
+                best = score;
+                goal = k;
+            }
+        }
+        debug_assert!(dist[goal.index()] != INF);
+        goal
+    }
+}
+
+impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
+    fn kind(&self) -> MethodKind {
+        MethodKind::CuNew
+    }
+
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+        let unknown = team.map().unknown_count();
+        if unknown == 0 {
+            return;
+        }
+        let distinct = unknown >= team.len();
+        // The cells removed from R: at most one per agent.
+        let mut reserved: Vec<Cell, AGENTS> = Vec::new();
+        if distinct {
+            for i in 0..team.len() {
+                let g = team.goals()[i];
+                if team.map().is_unknown(g) && !reserved.contains(&g) {
+                    let _ = reserved.push(g);
+                }
+            }
+        }
+        for i in 0..team.len() {
+            if team.keeps_goal(i, initial) {
+                continue;
+            }
+            let at = team.position(i);
+            bfs.run(team.map(), at, Blocking::Agents, None);
+            let goal = self.choose(team, i, bfs, &reserved);
+            team.set_goal(i, goal);
+            if goal != at && distinct && !reserved.contains(&goal) {
+                // Full only if an agent's kept goal and its new goal were both reserved,
+                // which needs an unknown goal in an initial assignment; R then just keeps it.
+                let _ = reserved.push(goal);
+            }
+        }
+    }
+
+    fn next_cell(
+        &mut self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        bfs: &mut Bfs<CELLS>,
+    ) -> Option<Cell> {
+        goal_step(team, agent, bfs, PathRule::Snew)
+    }
+}

@@ -1,0 +1,48 @@
+//! `flood_fill` — the flood-fill baseline (SPEC section 5).
+//!
+//! Every round each agent takes the first unknown cell at its smallest distance with agents
+//! not blocking (the first unknown cell if none is reachable). Path: rule NSWE.
+
+use crate::grid::Cell;
+use crate::methods::{Method, MethodKind, goal_step};
+use crate::search::{Bfs, Blocking, PathRule};
+use crate::sense::AgentId;
+use crate::team::Team;
+
+/// The flood-fill baseline.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FloodFill;
+
+impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for FloodFill {
+    fn kind(&self) -> MethodKind {
+        MethodKind::FloodFill
+    }
+
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, _initial: bool) {
+        let Some(first_unknown) = team.map().unknown_cells().next() else {
+            return;
+        };
+        for i in 0..team.len() {
+            bfs.run(team.map(), team.position(i), Blocking::NoAgents, None);
+            let dist = bfs.dist();
+            let mut goal = first_unknown;
+            let mut best = dist[first_unknown.index()];
+            for c in team.map().unknown_cells() {
+                if dist[c.index()] < best {
+                    best = dist[c.index()];
+                    goal = c;
+                }
+            }
+            team.set_goal(i, goal);
+        }
+    }
+
+    fn next_cell(
+        &mut self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        bfs: &mut Bfs<CELLS>,
+    ) -> Option<Cell> {
+        goal_step(team, agent, bfs, PathRule::Nswe)
+    }
+}

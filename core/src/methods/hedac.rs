@@ -1,0 +1,250 @@
+//! `hedac` — the heat-equation-driven field of Crnkovic, Ivic and Zovko 2023 (SPEC section 6).
+//!
+//! At the start of each round a field `u` is relaxed with Jacobi sweeps from zero; unknown
+//! cells are its sources. Each agent then steps to the free or unknown, unoccupied neighbour
+//! (S, N, E, W) with the strictly greatest `u`. The number type of the field is a parameter
+//! ([`FieldNum`]): `f64` as published, `f32`, or 16.16 fixed point for FPU-less cores.
+
+use core::fmt::Debug;
+
+use fixed::types::I16F16;
+
+use crate::explorer::StopReason;
+use crate::grid::{Cell, Dir};
+use crate::methods::{Method, MethodKind};
+use crate::search::Bfs;
+use crate::sense::AgentId;
+use crate::team::Team;
+
+/// The published alpha.
+pub const DEFAULT_ALPHA: f64 = 10.0;
+/// The published number of Jacobi sweeps per round.
+pub const DEFAULT_ITERATIONS: u32 = 100;
+/// Largest accepted number of sweeps per round.
+pub const MAX_ITERATIONS: u32 = 100_000;
+/// Rounds without any move (over the whole run) after which HEDAC stops as `stalled`.
+pub const STALL_ROUNDS: u32 = 10;
+
+/// The number type of the HEDAC field.
+pub trait FieldNum: Copy + PartialOrd + Debug {
+    /// 0.
+    const ZERO: Self;
+    /// Converts (saturating where the type is bounded).
+    fn from_f64(v: f64) -> Self;
+    /// `self + other` (saturating where bounded).
+    fn add(self, other: Self) -> Self;
+    /// `self / other`, `other > 0` (saturating where bounded).
+    fn div(self, other: Self) -> Self;
+}
+
+impl FieldNum for f64 {
+    const ZERO: Self = 0.0;
+    fn from_f64(v: f64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn add(self, other: Self) -> Self {
+        self + other
+    }
+    #[inline(always)]
+    fn div(self, other: Self) -> Self {
+        self / other
+    }
+}
+
+impl FieldNum for f32 {
+    const ZERO: Self = 0.0;
+    fn from_f64(v: f64) -> Self {
+        v as f32
+    }
+    #[inline(always)]
+    fn add(self, other: Self) -> Self {
+        self + other
+    }
+    #[inline(always)]
+    fn div(self, other: Self) -> Self {
+        self / other
+    }
+}
+
+impl FieldNum for I16F16 {
+    const ZERO: Self = I16F16::ZERO;
+    fn from_f64(v: f64) -> Self {
+        I16F16::saturating_from_num(v)
+    }
+    #[inline(always)]
+    fn add(self, other: Self) -> Self {
+        self.saturating_add(other)
+    }
+    #[inline(always)]
+    fn div(self, other: Self) -> Self {
+        self.saturating_div(other)
+    }
+}
+
+/// HEDAC with a field of `T`, for maps of at most `CELLS` cells.
+#[derive(Clone, Debug)]
+pub struct Hedac<T, const CELLS: usize> {
+    alpha: f64,
+    iterations: u32,
+    /// Two Jacobi buffers; `u_in_a` says which holds the final field.
+    a: [T; CELLS],
+    b: [T; CELLS],
+    u_in_a: bool,
+    source: [T; CELLS],
+    den: [T; CELLS],
+    open: [bool; CELLS],
+}
+
+impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
+    /// HEDAC with `alpha` and `iterations` sweeps per round.
+    pub fn new(alpha: f64, iterations: u32) -> Self {
+        Hedac {
+            alpha,
+            iterations,
+            a: [T::ZERO; CELLS],
+            b: [T::ZERO; CELLS],
+            u_in_a: true,
+            source: [T::ZERO; CELLS],
+            den: [T::ZERO; CELLS],
+            open: [false; CELLS],
+        }
+    }
+
+    /// The field computed at the start of the current round (0 on the outer ring).
+    pub fn field(&self) -> &[T] {
+        if self.u_in_a { &self.a } else { &self.b }
+    }
+
+    /// Recomputes the field from the team's map (what `begin_round` does).
+    pub fn compute<const AGENTS: usize>(&mut self, team: &Team<CELLS, AGENTS>) {
+        let map = team.map();
+        let dims = map.dims();
+        let n = dims.len();
+        let (rows, cols) = (dims.rows(), dims.cols());
+        let s = T::from_f64(map.known_count() as f64);
+        for c in dims.cells() {
+            let i = c.index();
+            self.open[i] = map.is_passable(c, true);
+            self.source[i] = if map.is_unknown(c) { s } else { T::ZERO };
+        }
+        for c in dims.cells() {
+            let open_neighbours = Dir::SNEW
+                .into_iter()
+                .filter_map(|d| dims.step(c, d))
+                .filter(|y| self.open[y.index()])
+                .count();
+            self.den[c.index()] = T::from_f64(open_neighbours as f64 + self.alpha);
+        }
+        self.a[..n].fill(T::ZERO);
+        self.b[..n].fill(T::ZERO);
+        self.u_in_a = true;
+        if rows < 3 || cols < 3 {
+            return;
+        }
+        for it in 0..self.iterations {
+            let last = it + 1 == self.iterations;
+            if self.u_in_a {
+                sweep(
+                    &self.a[..n],
+                    &mut self.b[..n],
+                    &self.source,
+                    &self.den,
+                    &self.open,
+                    rows,
+                    cols,
+                    last,
+                );
+            } else {
+                sweep(
+                    &self.b[..n],
+                    &mut self.a[..n],
+                    &self.source,
+                    &self.den,
+                    &self.open,
+                    rows,
+                    cols,
+                    last,
+                );
+            }
+            self.u_in_a = !self.u_in_a;
+        }
+    }
+}
+
+/// One Jacobi sweep over the interior: `dst = (W + E + N + S + source) / den`, summed in the
+/// published order. Intermediate sweeps keep only open cells (a blocked cell never feeds a
+/// neighbour); the last one keeps every cell, since a cell vacated during the round is read.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one hot loop over the field's parts"
+)]
+#[inline(never)]
+fn sweep<T: FieldNum>(
+    src: &[T],
+    dst: &mut [T],
+    source: &[T],
+    den: &[T],
+    open: &[bool],
+    rows: usize,
+    cols: usize,
+    last: bool,
+) {
+    for r in 1..rows - 1 {
+        let base = r * cols;
+        let up = &src[base - cols..base];
+        let mid = &src[base..base + cols];
+        let down = &src[base + cols..base + 2 * cols];
+        let out = &mut dst[base..base + cols];
+        let s = &source[base..base + cols];
+        let d = &den[base..base + cols];
+        let o = &open[base..base + cols];
+        for c in 1..cols - 1 {
+            let sum = mid[c - 1].add(mid[c + 1]).add(up[c]).add(down[c]);
+            let u = sum.add(s[c]).div(d[c]);
+            out[c] = if last || o[c] { u } else { T::ZERO };
+        }
+    }
+}
+
+impl<T: FieldNum, const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS>
+    for Hedac<T, CELLS>
+{
+    fn kind(&self) -> MethodKind {
+        MethodKind::Hedac
+    }
+
+    fn begin_round(&mut self, team: &Team<CELLS, AGENTS>) {
+        self.compute(team);
+    }
+
+    fn assign(&mut self, _team: &mut Team<CELLS, AGENTS>, _bfs: &mut Bfs<CELLS>, _initial: bool) {}
+
+    fn next_cell(
+        &mut self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        _bfs: &mut Bfs<CELLS>,
+    ) -> Option<Cell> {
+        let map = team.map();
+        let dims = map.dims();
+        let at = team.position(agent);
+        let u = self.field();
+        let mut best: Option<(Cell, T)> = None;
+        for d in Dir::SNEW {
+            let Some(y) = dims.step(at, d) else { continue };
+            if !map.is_passable(y, true) {
+                continue;
+            }
+            let v = u[y.index()];
+            if best.is_none_or(|(_, b)| v > b) {
+                best = Some((y, v));
+            }
+        }
+        best.map(|(c, _)| c)
+    }
+
+    fn idle_stop(&self) -> (u32, StopReason) {
+        (STALL_ROUNDS, StopReason::Stalled)
+    }
+}

@@ -1,0 +1,322 @@
+//! The exploration methods behind one interface, [`Method`].
+//!
+//! Goal-based methods (every method but HEDAC) assign goals at the end of each round and move
+//! each agent one step along a path to its goal; HEDAC computes a field at the start of each
+//! round and climbs it. [`AnyMethod`] chooses one at run time by [`MethodKind`].
+
+use core::fmt;
+use core::str::FromStr;
+
+use crate::explorer::StopReason;
+use crate::grid::Cell;
+use crate::search::{Bfs, Blocking, PathRule, first_step};
+use crate::sense::AgentId;
+use crate::team::Team;
+
+pub mod cu_bso;
+pub mod cu_jgr;
+pub mod cu_mnm;
+pub mod cu_new;
+pub mod flood_fill;
+pub mod hedac;
+pub mod nf;
+
+pub use cu_bso::CuBso;
+pub use cu_jgr::CuJgr;
+pub use cu_mnm::CuMnm;
+pub use cu_new::CuNew;
+pub use flood_fill::FloodFill;
+pub use hedac::{FieldNum, Hedac};
+pub use nf::Nf;
+
+/// An exploration method: goal assignment and the choice of each agent's next cell.
+pub trait Method<const CELLS: usize, const AGENTS: usize> {
+    /// Which method this is.
+    fn kind(&self) -> MethodKind;
+
+    /// Called once at the start of every round, before any agent moves.
+    fn begin_round(&mut self, team: &Team<CELLS, AGENTS>) {
+        let _ = team;
+    }
+
+    /// Assigns goals: once with `initial = true` after the first sensing, then at the end of
+    /// every round.
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool);
+
+    /// The cell `agent` moves to now (an orthogonal neighbour), or `None` to stay.
+    fn next_cell(
+        &mut self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        bfs: &mut Bfs<CELLS>,
+    ) -> Option<Cell>;
+
+    /// How many rounds without any move (counted over the whole run) end the run, and with
+    /// which reason: one round and `Stuck` for goal-based methods.
+    fn idle_stop(&self) -> (u32, StopReason) {
+        (1, StopReason::Stuck)
+    }
+}
+
+/// The first step on the `rule` path from `agent` to its goal, on the planning grid where
+/// other agents block (SPEC section 3).
+pub fn goal_step<const CELLS: usize, const AGENTS: usize>(
+    team: &Team<CELLS, AGENTS>,
+    agent: AgentId,
+    bfs: &mut Bfs<CELLS>,
+    rule: PathRule,
+) -> Option<Cell> {
+    let start = team.position(agent);
+    let goal = team.goals()[agent];
+    if goal == start {
+        return None;
+    }
+    bfs.run(team.map(), start, Blocking::Agents, Some(goal));
+    first_step(&team.dims(), bfs.dist(), goal, rule)
+}
+
+/// The methods by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MethodKind {
+    /// The paper's method, New-CU-DIFFGOAL-PATH.
+    CuNew,
+    /// Nearest frontier (Yamauchi 1998).
+    Nf,
+    /// Cost-utility of Marjovi et al. 2009.
+    CuMnm,
+    /// Cost-utility of Julia et al. 2012.
+    CuJgr,
+    /// Bautin, Simonin, Charpillet 2011.
+    CuBso,
+    /// Flood-fill baseline.
+    FloodFill,
+    /// HEDAC (Crnkovic, Ivic, Zovko 2023).
+    Hedac,
+}
+
+impl MethodKind {
+    /// Every method, in the order the paper lists them.
+    pub const ALL: [MethodKind; 7] = [
+        MethodKind::CuNew,
+        MethodKind::Nf,
+        MethodKind::CuMnm,
+        MethodKind::CuJgr,
+        MethodKind::CuBso,
+        MethodKind::FloodFill,
+        MethodKind::Hedac,
+    ];
+
+    /// The method's name as scenario files and the CLI write it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            MethodKind::CuNew => "cu_new",
+            MethodKind::Nf => "nf",
+            MethodKind::CuMnm => "cu_mnm",
+            MethodKind::CuJgr => "cu_jgr",
+            MethodKind::CuBso => "cu_bso",
+            MethodKind::FloodFill => "flood_fill",
+            MethodKind::Hedac => "hedac",
+        }
+    }
+
+    /// True for every method but HEDAC.
+    pub const fn uses_goals(self) -> bool {
+        !matches!(self, MethodKind::Hedac)
+    }
+
+    /// The default lambda of a method that has one.
+    pub const fn default_lambda(self) -> Option<f64> {
+        match self {
+            MethodKind::CuNew => Some(cu_new::DEFAULT_LAMBDA),
+            MethodKind::CuJgr => Some(cu_jgr::DEFAULT_LAMBDA),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for MethodKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A method name that is not one of [`MethodKind::ALL`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct UnknownMethod;
+
+impl fmt::Display for UnknownMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("unknown method (expected one of cu_new, nf, cu_mnm, cu_jgr, cu_bso, flood_fill, hedac)")
+    }
+}
+
+impl FromStr for MethodKind {
+    type Err = UnknownMethod;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        MethodKind::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or(UnknownMethod)
+    }
+}
+
+/// Parameters of the methods (SPEC sections 5 and 6).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Lambda of cu_new and cu_jgr; `None` takes the method's default.
+    pub lambda: Option<f64>,
+    /// HEDAC's alpha.
+    pub hedac_alpha: f64,
+    /// HEDAC's Jacobi iterations per round.
+    pub hedac_iterations: u32,
+    /// Seed of a method's own random source (cu_mnm's path ties).
+    pub seed: u64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            lambda: None,
+            hedac_alpha: hedac::DEFAULT_ALPHA,
+            hedac_iterations: hedac::DEFAULT_ITERATIONS,
+            seed: 0,
+        }
+    }
+}
+
+/// A parameter out of its range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ParamError {
+    /// Lambda must be finite and at least 0.
+    Lambda(f64),
+    /// Alpha must be finite and greater than 0.
+    HedacAlpha(f64),
+    /// At most [`hedac::MAX_ITERATIONS`] iterations.
+    HedacIterations(u32),
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            ParamError::Lambda(v) => write!(f, "lambda must be a finite number >= 0, got {v}"),
+            ParamError::HedacAlpha(v) => {
+                write!(f, "hedac_alpha must be a finite number > 0, got {v}")
+            }
+            ParamError::HedacIterations(v) => write!(
+                f,
+                "hedac_iterations must be at most {}, got {v}",
+                hedac::MAX_ITERATIONS
+            ),
+        }
+    }
+}
+
+impl Params {
+    /// Checks every parameter's range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if let Some(l) = self.lambda {
+            if !l.is_finite() || l < 0.0 {
+                return Err(ParamError::Lambda(l));
+            }
+        }
+        if !self.hedac_alpha.is_finite() || self.hedac_alpha <= 0.0 {
+            return Err(ParamError::HedacAlpha(self.hedac_alpha));
+        }
+        if self.hedac_iterations > hedac::MAX_ITERATIONS {
+            return Err(ParamError::HedacIterations(self.hedac_iterations));
+        }
+        Ok(())
+    }
+
+    /// Lambda for `kind`: the given one or the method's default (0 for methods without one).
+    pub fn lambda_for(&self, kind: MethodKind) -> f64 {
+        self.lambda.or(kind.default_lambda()).unwrap_or(0.0)
+    }
+}
+
+/// Any of the seven methods, chosen at run time (HEDAC with an `f64` field).
+#[derive(Clone, Debug)]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one method per explorer; no moves of the enum"
+)]
+pub enum AnyMethod<const CELLS: usize, const AGENTS: usize, R> {
+    /// cu_new
+    CuNew(CuNew),
+    /// nf
+    Nf(Nf),
+    /// cu_mnm
+    CuMnm(CuMnm<R>),
+    /// cu_jgr
+    CuJgr(CuJgr),
+    /// cu_bso
+    CuBso(CuBso<CELLS, AGENTS>),
+    /// flood_fill
+    FloodFill(FloodFill),
+    /// hedac
+    Hedac(Hedac<f64, CELLS>),
+}
+
+impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> AnyMethod<CELLS, AGENTS, R> {
+    /// Builds `kind` with `params`; `rng` is the random source of cu_mnm (ignored by others).
+    pub fn new(kind: MethodKind, params: &Params, rng: R) -> Result<Self, ParamError> {
+        params.validate()?;
+        let lambda = params.lambda_for(kind);
+        Ok(match kind {
+            MethodKind::CuNew => AnyMethod::CuNew(CuNew::new(lambda)),
+            MethodKind::Nf => AnyMethod::Nf(Nf),
+            MethodKind::CuMnm => AnyMethod::CuMnm(CuMnm::new(rng)),
+            MethodKind::CuJgr => AnyMethod::CuJgr(CuJgr::new(lambda)),
+            MethodKind::CuBso => AnyMethod::CuBso(CuBso::new()),
+            MethodKind::FloodFill => AnyMethod::FloodFill(FloodFill),
+            MethodKind::Hedac => {
+                AnyMethod::Hedac(Hedac::new(params.hedac_alpha, params.hedac_iterations))
+            }
+        })
+    }
+}
+
+macro_rules! dispatch {
+    ($self:ident, $m:ident => $e:expr) => {
+        match $self {
+            AnyMethod::CuNew($m) => $e,
+            AnyMethod::Nf($m) => $e,
+            AnyMethod::CuMnm($m) => $e,
+            AnyMethod::CuJgr($m) => $e,
+            AnyMethod::CuBso($m) => $e,
+            AnyMethod::FloodFill($m) => $e,
+            AnyMethod::Hedac($m) => $e,
+        }
+    };
+}
+
+impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> Method<CELLS, AGENTS>
+    for AnyMethod<CELLS, AGENTS, R>
+{
+    fn kind(&self) -> MethodKind {
+        dispatch!(self, m => Method::<CELLS, AGENTS>::kind(m))
+    }
+
+    fn begin_round(&mut self, team: &Team<CELLS, AGENTS>) {
+        dispatch!(self, m => m.begin_round(team))
+    }
+
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+        dispatch!(self, m => m.assign(team, bfs, initial))
+    }
+
+    fn next_cell(
+        &mut self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        bfs: &mut Bfs<CELLS>,
+    ) -> Option<Cell> {
+        dispatch!(self, m => m.next_cell(team, agent, bfs))
+    }
+
+    fn idle_stop(&self) -> (u32, StopReason) {
+        dispatch!(self, m => Method::<CELLS, AGENTS>::idle_stop(m))
+    }
+}

@@ -1,0 +1,67 @@
+//! `nf` — nearest frontier (Yamauchi 1998), SPEC section 5.
+//!
+//! Each agent in order keeps its goal, or takes the first unknown cell (row-major) at the
+//! smallest finite distance. Path: rule LEX.
+
+use crate::grid::Cell;
+use crate::methods::{Method, MethodKind, goal_step};
+use crate::search::{Bfs, Blocking, INF, PathRule};
+use crate::sense::AgentId;
+use crate::team::Team;
+
+/// Nearest frontier.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Nf;
+
+/// The first unknown cell in row-major order at the smallest finite distance of the last
+/// search in `bfs`, accepted by `allowed`.
+pub(crate) fn nearest_unknown<const CELLS: usize, const AGENTS: usize>(
+    team: &Team<CELLS, AGENTS>,
+    bfs: &Bfs<CELLS>,
+    mut allowed: impl FnMut(Cell) -> bool,
+) -> Option<(Cell, u16, usize)> {
+    let dist = bfs.dist();
+    let mut best: Option<(Cell, u16, usize)> = None;
+    for c in team.map().unknown_cells() {
+        let d = dist[c.index()];
+        if d == INF || !allowed(c) {
+            continue;
+        }
+        match &mut best {
+            Some((_, bd, n)) if d == *bd => *n += 1,
+            Some((_, bd, _)) if d > *bd => {}
+            _ => best = Some((c, d, 1)),
+        }
+    }
+    best
+}
+
+impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Nf {
+    fn kind(&self) -> MethodKind {
+        MethodKind::Nf
+    }
+
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+        if team.map().unknown_count() == 0 {
+            return;
+        }
+        for i in 0..team.len() {
+            if team.keeps_goal(i, initial) {
+                continue;
+            }
+            let at = team.position(i);
+            bfs.run(team.map(), at, Blocking::Agents, None);
+            let goal = nearest_unknown(team, bfs, |_| true).map_or(at, |(c, _, _)| c);
+            team.set_goal(i, goal);
+        }
+    }
+
+    fn next_cell(
+        &mut self,
+        team: &Team<CELLS, AGENTS>,
+        agent: AgentId,
+        bfs: &mut Bfs<CELLS>,
+    ) -> Option<Cell> {
+        goal_step(team, agent, bfs, PathRule::Lex)
+    }
+}

@@ -1,0 +1,293 @@
+//! Breadth-first distances on the planning grid and the path rules of SPEC section 3.
+//!
+//! Unknown cells are passable (optimistic), known walls block, and other agents block when
+//! asked to. Distances are `u16` with [`INF`] for unreachable cells. Paths are rebuilt by
+//! walking back from the goal, one cell at a time, to a neighbour one step closer to the start.
+
+use heapless::Vec;
+
+use crate::grid::{Cell, Dims, Dir};
+use crate::map::KnownMap;
+
+/// Distance of a cell the search did not reach.
+pub const INF: u16 = u16::MAX;
+
+/// Whether other agents block a search (the searching agent's own cell never does).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Blocking {
+    /// Cells holding another agent are blocked (the planning grid of section 3).
+    Agents,
+    /// Agents do not block (cu_bso's and flood_fill's cost).
+    NoAgents,
+}
+
+/// How a path is rebuilt from its goal (SPEC section 3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PathRule {
+    /// First neighbour one step closer in the order S, N, E, W.
+    Snew,
+    /// First neighbour one step closer in the order N, S, W, E.
+    Nswe,
+    /// The neighbour one step closer with the smallest `(row, col)`.
+    Lex,
+}
+
+impl PathRule {
+    /// The neighbour order the rule tries.
+    pub const fn order(self) -> [Dir; 4] {
+        match self {
+            PathRule::Snew => Dir::SNEW,
+            PathRule::Nswe => Dir::NSWE,
+            PathRule::Lex => Dir::LEX,
+        }
+    }
+}
+
+/// Breadth-first search over a caller-provided distance slice (one entry per cell of the
+/// map), with `queue` as the FIFO. Stops early once `target` (if any) has its distance.
+pub fn bfs_into<const CELLS: usize>(
+    map: &KnownMap<CELLS>,
+    start: Cell,
+    blocking: Blocking,
+    target: Option<Cell>,
+    dist: &mut [u16],
+    queue: &mut Vec<u16, CELLS>,
+) {
+    let dims = map.dims();
+    let n = dims.len();
+    let dist = &mut dist[..n];
+    dist.fill(INF);
+    queue.clear();
+    dist[start.index()] = 0;
+    if queue.push(start.0).is_err() || target == Some(start) {
+        return;
+    }
+    let agents_block = blocking == Blocking::Agents;
+    let cols = dims.cols();
+    let rows = dims.rows();
+    let mut head = 0;
+    while let Some(&i) = queue.get(head) {
+        head += 1;
+        let i = i as usize;
+        let d = dist[i] + 1;
+        let (r, c) = (i / cols, i % cols);
+        // Order of expansion does not change BFS distances.
+        let mut visit = |j: usize| -> bool {
+            if dist[j] == INF && map.is_passable(Cell(j as u16), agents_block) {
+                dist[j] = d;
+                if queue.push(j as u16).is_err() {
+                    return true;
+                }
+                return target.is_some_and(|t| t.index() == j);
+            }
+            false
+        };
+        if (r > 0 && visit(i - cols))
+            || (r + 1 < rows && visit(i + cols))
+            || (c > 0 && visit(i - 1))
+            || (c + 1 < cols && visit(i + 1))
+        {
+            return;
+        }
+    }
+}
+
+/// The neighbour of `cur` one step closer to the start, by `rule`.
+#[inline]
+pub fn step_back(dims: &Dims, dist: &[u16], cur: Cell, rule: PathRule) -> Option<Cell> {
+    let d = dist[cur.index()];
+    if d == 0 || d == INF {
+        return None;
+    }
+    rule.order()
+        .into_iter()
+        .filter_map(|dir| dims.step(cur, dir))
+        .find(|n| dist[n.index()] == d - 1)
+}
+
+/// The cells one step closer to the start than `cur`, in S, N, E, W order.
+pub fn closer_neighbours(dims: &Dims, dist: &[u16], cur: Cell) -> Vec<Cell, 4> {
+    let mut out = Vec::new();
+    let d = dist[cur.index()];
+    if d == 0 || d == INF {
+        return out;
+    }
+    for dir in Dir::SNEW {
+        if let Some(n) = dims.step(cur, dir) {
+            if dist[n.index()] == d - 1 {
+                // At most four neighbours: the push cannot fail.
+                let _ = out.push(n);
+            }
+        }
+    }
+    out
+}
+
+/// Walks the rule's path back from `goal`; calls `visit` on every cell from the goal to the
+/// start, both included. Returns false (visiting nothing) if `goal` is unreachable.
+pub fn walk_back(
+    dims: &Dims,
+    dist: &[u16],
+    goal: Cell,
+    rule: PathRule,
+    mut visit: impl FnMut(Cell),
+) -> bool {
+    if dist[goal.index()] == INF {
+        return false;
+    }
+    let mut cur = goal;
+    visit(cur);
+    while let Some(prev) = step_back(dims, dist, cur, rule) {
+        visit(prev);
+        cur = prev;
+    }
+    true
+}
+
+/// `path[1]` of the rule's path to `goal`: the first move. `None` if the goal is the start or
+/// unreachable.
+pub fn first_step(dims: &Dims, dist: &[u16], goal: Cell, rule: PathRule) -> Option<Cell> {
+    let d = dist[goal.index()];
+    if d == 0 || d == INF {
+        return None;
+    }
+    let mut cur = goal;
+    while dist[cur.index()] > 1 {
+        cur = step_back(dims, dist, cur, rule)?;
+    }
+    Some(cur)
+}
+
+/// Scratch memory of one breadth-first search: a distance per cell and the queue.
+/// One caller-owned value serves every search of a planner.
+#[derive(Clone, Debug)]
+pub struct Bfs<const CELLS: usize> {
+    dist: [u16; CELLS],
+    queue: Vec<u16, CELLS>,
+}
+
+impl<const CELLS: usize> Default for Bfs<CELLS> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const CELLS: usize> Bfs<CELLS> {
+    /// Empty scratch.
+    pub const fn new() -> Self {
+        Bfs {
+            dist: [INF; CELLS],
+            queue: Vec::new(),
+        }
+    }
+
+    /// Runs a search from `start`; see [`bfs_into`].
+    pub fn run(
+        &mut self,
+        map: &KnownMap<CELLS>,
+        start: Cell,
+        blocking: Blocking,
+        target: Option<Cell>,
+    ) {
+        bfs_into(
+            map,
+            start,
+            blocking,
+            target,
+            &mut self.dist,
+            &mut self.queue,
+        );
+    }
+
+    /// Runs a search writing into another distance slice, using this scratch's queue.
+    pub fn run_into(
+        &mut self,
+        map: &KnownMap<CELLS>,
+        start: Cell,
+        blocking: Blocking,
+        dist: &mut [u16],
+    ) {
+        bfs_into(map, start, blocking, None, dist, &mut self.queue);
+    }
+
+    /// Distances of the last search ([`INF`] = unreachable).
+    pub fn dist(&self) -> &[u16] {
+        &self.dist
+    }
+
+    /// Distance of one cell from the last search's start, `None` if unreachable.
+    pub fn distance(&self, c: Cell) -> Option<u16> {
+        match self.dist[c.index()] {
+            INF => None,
+            d => Some(d),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::{Grid, Terrain};
+
+    fn known(text: &str) -> KnownMap<64> {
+        let g: Grid<64> = Grid::from_ascii(text).unwrap();
+        let d = g.dims();
+        let mut m = KnownMap::new(d).unwrap();
+        for c in d.cells() {
+            m.learn(c, g.terrain(c));
+        }
+        m
+    }
+
+    #[test]
+    fn distances_and_rules() {
+        // Open 3x3 interior: from (1,1) to (3,3) there are several shortest paths.
+        let m = known("#####\n#...#\n#...#\n#...#\n#####");
+        let d = m.dims();
+        let mut bfs: Bfs<64> = Bfs::new();
+        let s = d.cell(1, 1).unwrap();
+        let g = d.cell(3, 3).unwrap();
+        bfs.run(&m, s, Blocking::Agents, None);
+        assert_eq!(bfs.distance(g), Some(4));
+        // SNEW walking back from (3,3): prefers S, then N: N of (3,3) is (2,3) at 3.
+        let mut path: Vec<Cell, 16> = Vec::new();
+        walk_back(&d, bfs.dist(), g, PathRule::Snew, |c| path.push(c).unwrap());
+        let rc: Vec<(usize, usize), 16> = path.iter().map(|&c| d.coords(c)).collect();
+        assert_eq!(&rc[..], &[(3, 3), (2, 3), (1, 3), (1, 2), (1, 1)]);
+        // LEX prefers the smaller (row, col): also N first here, then W.
+        assert_eq!(first_step(&d, bfs.dist(), g, PathRule::Lex), d.cell(1, 2));
+        // NSWE: N, then S, then W: from (3,3) N=(2,3); from (2,3) N=(1,3); then W.
+        assert_eq!(first_step(&d, bfs.dist(), g, PathRule::Nswe), d.cell(1, 2));
+        let g2 = d.cell(3, 1).unwrap();
+        assert_eq!(first_step(&d, bfs.dist(), g2, PathRule::Snew), d.cell(2, 1));
+        assert_eq!(first_step(&d, bfs.dist(), s, PathRule::Snew), None);
+    }
+
+    #[test]
+    fn agents_block_only_when_asked() {
+        let mut m = known("#####\n#...#\n#####");
+        let d = m.dims();
+        m.set_occupied(d.cell(1, 2).unwrap(), true);
+        let mut bfs: Bfs<64> = Bfs::new();
+        bfs.run(&m, d.cell(1, 1).unwrap(), Blocking::Agents, None);
+        assert_eq!(bfs.distance(d.cell(1, 3).unwrap()), None);
+        bfs.run(&m, d.cell(1, 1).unwrap(), Blocking::NoAgents, None);
+        assert_eq!(bfs.distance(d.cell(1, 3).unwrap()), Some(2));
+    }
+
+    #[test]
+    fn unknown_is_passable() {
+        let g: Grid<64> = Grid::from_ascii("#####\n#...#\n#####").unwrap();
+        let d = g.dims();
+        let mut m = KnownMap::<64>::new(d).unwrap();
+        m.learn(d.cell(1, 1).unwrap(), Terrain::Free);
+        let mut bfs: Bfs<64> = Bfs::new();
+        bfs.run(
+            &m,
+            d.cell(1, 1).unwrap(),
+            Blocking::Agents,
+            Some(d.cell(1, 3).unwrap()),
+        );
+        assert_eq!(bfs.distance(d.cell(1, 3).unwrap()), Some(2));
+    }
+}

@@ -1,0 +1,160 @@
+//! Sensing (SPEC section 2) and the `Unex` count of unexplored cells in view (section 5).
+//!
+//! The planner never reads the truth directly: it asks a [`World`] how far each of the eight
+//! rays sees, as a range sensor would answer. [`Grid`] is the simulated world.
+
+use core::convert::Infallible;
+
+use crate::grid::{Cell, Dims, Dir, Grid, Terrain};
+use crate::map::KnownMap;
+
+/// Index of an agent in the team's fixed order.
+pub type AgentId = usize;
+
+/// What the planner needs from the world (a simulator, or a robot's sensors and drive).
+///
+/// Every operation is fallible, as in embedded-hal; a simulated world uses
+/// [`Infallible`].
+pub trait World {
+    /// The error of a failed sensor reading or move.
+    type Error;
+
+    /// The number of free cells agent `agent` at `from` sees along `dir` before the first
+    /// wall, the edge of the grid, or `range` cells, whichever comes first.
+    fn look(&mut self, agent: AgentId, from: Cell, dir: Dir, range: u8) -> Result<u8, Self::Error>;
+
+    /// Moves agent `agent` one cell from `from` in the orthogonal direction `dir`.
+    /// The planner only asks for moves into known-free, unoccupied cells.
+    fn drive(&mut self, agent: AgentId, from: Cell, dir: Dir) -> Result<(), Self::Error> {
+        let _ = (agent, from, dir);
+        Ok(())
+    }
+}
+
+impl<const CELLS: usize> World for Grid<CELLS> {
+    type Error = Infallible;
+
+    fn look(&mut self, _agent: AgentId, from: Cell, dir: Dir, range: u8) -> Result<u8, Infallible> {
+        Ok(free_run(self, from, dir, range))
+    }
+}
+
+impl<W: World + ?Sized> World for &mut W {
+    type Error = W::Error;
+
+    fn look(&mut self, agent: AgentId, from: Cell, dir: Dir, range: u8) -> Result<u8, W::Error> {
+        (**self).look(agent, from, dir, range)
+    }
+
+    fn drive(&mut self, agent: AgentId, from: Cell, dir: Dir) -> Result<(), W::Error> {
+        (**self).drive(agent, from, dir)
+    }
+}
+
+/// Free cells along a ray of the true grid, as [`World::look`] reports them.
+pub fn free_run<const CELLS: usize>(grid: &Grid<CELLS>, from: Cell, dir: Dir, range: u8) -> u8 {
+    let dims = grid.dims();
+    let mut n = 0;
+    while n < range {
+        match dims.offset(from, dir, n as usize + 1) {
+            Some(c) if grid.terrain(c) == Terrain::Free => n += 1,
+            _ => break,
+        }
+    }
+    n
+}
+
+/// Senses from `at` and merges what is seen into `map`: the own cell is free; along each ray
+/// the reported free cells, then the wall that ended the ray if it is inside the grid.
+/// A reading larger than the range, or past the edge, is clipped.
+pub fn sense<const CELLS: usize, W: World>(
+    map: &mut KnownMap<CELLS>,
+    world: &mut W,
+    agent: AgentId,
+    at: Cell,
+    range: u8,
+) -> Result<(), W::Error> {
+    let dims = map.dims();
+    map.learn(at, Terrain::Free);
+    for dir in Dir::RAYS {
+        let seen = world.look(agent, at, dir, range)?.min(range);
+        let mut k = 1usize;
+        while k <= seen as usize {
+            match dims.offset(at, dir, k) {
+                Some(c) => {
+                    map.learn(c, Terrain::Free);
+                }
+                None => break,
+            }
+            k += 1;
+        }
+        if k == seen as usize + 1 && seen < range {
+            if let Some(c) = dims.offset(at, dir, k) {
+                map.learn(c, Terrain::Wall);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `Unex(x)`: unknown cells the eight rays reach from `x` on the known map, steps `1..=range`
+/// inside the grid; a ray ends (without counting) at a known wall or an agent's cell.
+pub fn unex<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8) -> u32 {
+    let dims: Dims = map.dims();
+    let mut count = 0;
+    for dir in Dir::RAYS {
+        for k in 1..=range as usize {
+            let Some(c) = dims.offset(x, dir, k) else {
+                break;
+            };
+            if map.is_wall(c) || map.is_occupied(c) {
+                break;
+            }
+            if map.is_unknown(c) {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::Knowledge;
+
+    fn grid() -> Grid<49> {
+        Grid::from_ascii("#######\n#.....#\n#.#...#\n#.....#\n#...#.#\n#.....#\n#######").unwrap()
+    }
+
+    #[test]
+    fn rays_stop_at_walls_and_diagonals_skip_sides() {
+        let mut g = grid();
+        let d = g.dims();
+        let mut m: KnownMap<49> = KnownMap::new(d).unwrap();
+        let at = d.cell(1, 1).unwrap();
+        sense(&mut m, &mut g, 0, at, 2).unwrap();
+        // SE ray: (2,2) is a wall, seen, and ends the ray.
+        assert_eq!(m.knowledge(d.cell(2, 2).unwrap()), Knowledge::Wall);
+        assert_eq!(m.knowledge(d.cell(3, 3).unwrap()), Knowledge::Unknown);
+        // S ray sees (2,1), (3,1); E ray sees (1,2), (1,3).
+        for (r, c) in [(2, 1), (3, 1), (1, 2), (1, 3)] {
+            assert_eq!(m.knowledge(d.cell(r, c).unwrap()), Knowledge::Free);
+        }
+        assert_eq!(m.knowledge(d.cell(4, 1).unwrap()), Knowledge::Unknown);
+        assert_eq!(m.knowledge(d.cell(1, 4).unwrap()), Knowledge::Unknown);
+    }
+
+    #[test]
+    fn unex_counts_unknown_and_stops_at_agents() {
+        let d = grid().dims();
+        let mut m: KnownMap<49> = KnownMap::new(d).unwrap();
+        let x = d.cell(3, 3).unwrap();
+        // All 16 ray cells are interior and unknown.
+        assert_eq!(unex(&m, x, 2), 16);
+        m.set_occupied(d.cell(2, 3).unwrap(), true);
+        assert_eq!(unex(&m, x, 2), 14);
+        m.learn(d.cell(4, 3).unwrap(), Terrain::Free);
+        assert_eq!(unex(&m, x, 2), 13);
+    }
+}

@@ -1,0 +1,71 @@
+//! The team's shared state: the known map, every agent's position and goal, and the view range.
+//!
+//! Methods read it to plan and write the goals; the [`Explorer`](crate::Explorer) owns it.
+
+use heapless::Vec;
+
+use crate::grid::{Cell, Dims};
+use crate::map::KnownMap;
+use crate::sense::AgentId;
+
+/// Shared state of a team of at most `AGENTS` agents on a map of at most `CELLS` cells.
+#[derive(Clone, Debug)]
+pub struct Team<const CELLS: usize, const AGENTS: usize> {
+    pub(crate) map: KnownMap<CELLS>,
+    pub(crate) pos: Vec<Cell, AGENTS>,
+    pub(crate) goals: Vec<Cell, AGENTS>,
+    pub(crate) range: u8,
+}
+
+impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
+    /// The known map.
+    pub fn map(&self) -> &KnownMap<CELLS> {
+        &self.map
+    }
+
+    /// The maze's dimensions.
+    pub fn dims(&self) -> Dims {
+        self.map.dims()
+    }
+
+    /// Number of agents.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// True if the team has no agents (never, for a team built by an explorer).
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Every agent's position, in the team's order.
+    pub fn positions(&self) -> &[Cell] {
+        &self.pos
+    }
+
+    /// Position of one agent.
+    pub fn position(&self, agent: AgentId) -> Cell {
+        self.pos[agent]
+    }
+
+    /// Every agent's goal (for methods without goals: the positions they started from).
+    pub fn goals(&self) -> &[Cell] {
+        &self.goals
+    }
+
+    /// Sets an agent's goal.
+    pub fn set_goal(&mut self, agent: AgentId, goal: Cell) {
+        self.goals[agent] = goal;
+    }
+
+    /// The view range `R`.
+    pub fn view_range(&self) -> u8 {
+        self.range
+    }
+
+    /// True when `agent` should keep its goal in a non-initial assignment: the goal is still
+    /// unknown (SPEC section 5).
+    pub fn keeps_goal(&self, agent: AgentId, initial: bool) -> bool {
+        !initial && self.map.is_unknown(self.goals[agent])
+    }
+}

@@ -1,0 +1,277 @@
+//! `mazeswarm`: multi-robot maze exploration from the command line.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use mazeswarm_core::MethodKind;
+use mazeswarm_core::methods::Params;
+use mazeswarm_sim::sim::{FieldType, Maze, MethodSpec, Record, simulate};
+use mazeswarm_sim::{Scenario, replay};
+
+/// Multi-robot exploration of unknown mazes: the SETN 2024 cost-utility method (cu_new) and
+/// its six baselines, on the same no_std planner that runs on a robot.
+#[derive(Parser, Debug)]
+#[command(name = "mazeswarm", version, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Explore one generated maze and print its metrics.
+    ///
+    /// Example: mazeswarm run --method nf --agents 6 --obstacle-prob 0.15 --render
+    Run(RunArgs),
+    /// Replay scenario files (reference/FORMAT.md); print one JSON line per file, in order.
+    ///
+    /// Each line has name, method, rounds, cost, stopped, coverage, efficiency, trace, goals
+    /// (goal-based methods) and planning_s. A bad file is reported on stderr and the exit
+    /// status is 2.
+    Replay {
+        /// Scenario files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Print a generated maze (one row per line), or a whole scenario with --agents.
+    Maze(MazeArgs),
+}
+
+#[derive(Args, Debug, Clone)]
+struct MazeOpts {
+    /// Side of the maze; generated mazes are 2*floor(size/2)+1 cells wide (3..=255).
+    #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u16).range(3..=255))]
+    size: u16,
+    /// Obstacle probability p in [0, 1]: 0.85 gives corridors, 0.15 an almost open room.
+    #[arg(long, default_value_t = 0.85, value_parser = parse_prob)]
+    obstacle_prob: f64,
+    /// Seed of the maze and the starts.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+#[derive(Args, Debug)]
+struct RunArgs {
+    /// Method: cu_new, nf, cu_mnm, cu_jgr, cu_bso, flood_fill or hedac.
+    #[arg(long, default_value = "cu_new", value_parser = parse_method)]
+    method: MethodKind,
+    #[command(flatten)]
+    maze: MazeOpts,
+    /// Number of agents (1..=64).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u16).range(1..=64))]
+    agents: u16,
+    /// View range R in cells (1..=255, at most the maze's side).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..))]
+    view_range: u8,
+    #[command(flatten)]
+    params: ParamArgs,
+    /// Show the known map round by round (unknown '?', free '.', wall '#', agents 0-9a-z,
+    /// goals '*').
+    #[arg(long)]
+    render: bool,
+    /// Print the result as one JSON line instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args, Debug, Clone, Copy)]
+struct ParamArgs {
+    /// Lambda of cu_new (default 0.2) and cu_jgr (default 0.8); >= 0.
+    #[arg(long, value_parser = parse_lambda)]
+    lambda: Option<f64>,
+    /// HEDAC's alpha (> 0).
+    #[arg(long, default_value_t = 10.0, value_parser = parse_alpha)]
+    hedac_alpha: f64,
+    /// HEDAC's Jacobi sweeps per round.
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(0..=100_000))]
+    hedac_iterations: u32,
+    /// HEDAC's field number type.
+    #[arg(long, value_enum, default_value_t = FieldType::F64)]
+    hedac_field: FieldType,
+    /// Seed of a method's own random source (cu_mnm's path ties).
+    #[arg(long, default_value_t = 0)]
+    method_seed: u64,
+}
+
+impl ParamArgs {
+    fn params(&self) -> Params {
+        Params {
+            lambda: self.lambda,
+            hedac_alpha: self.hedac_alpha,
+            hedac_iterations: self.hedac_iterations,
+            seed: self.method_seed,
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+struct MazeArgs {
+    #[command(flatten)]
+    maze: MazeOpts,
+    /// Print a whole scenario with this many agents placed on distinct free cells (1..=64).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=64))]
+    agents: Option<u16>,
+    /// The scenario's method (with --agents).
+    #[arg(long, default_value = "cu_new", value_parser = parse_method)]
+    method: MethodKind,
+}
+
+fn parse_method(s: &str) -> Result<MethodKind, String> {
+    s.parse::<MethodKind>().map_err(|e| e.to_string())
+}
+
+fn parse_prob(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(p) if (0.0..=1.0).contains(&p) => Ok(p),
+        Ok(p) => Err(format!("{p} is outside [0, 1]")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+fn parse_lambda(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(l) if l.is_finite() && l >= 0.0 => Ok(l),
+        Ok(l) => Err(format!("{l} must be a finite number >= 0")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+fn parse_alpha(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(a) if a.is_finite() && a > 0.0 => Ok(a),
+        Ok(a) => Err(format!("{a} must be a finite number > 0")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(a) => cmd_run(a),
+        Command::Replay { files } => return cmd_replay(&files),
+        Command::Maze(a) => cmd_maze(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("mazeswarm: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
+    let o = &a.maze;
+    let (maze, starts) = Maze::generate(o.size.into(), o.obstacle_prob, a.agents.into(), o.seed)?;
+    let side = maze.rows.max(maze.cols);
+    if usize::from(a.view_range) > side {
+        anyhow::bail!(
+            "--view-range {} is larger than the maze's side {side}",
+            a.view_range
+        );
+    }
+    let spec = MethodSpec {
+        kind: a.method,
+        params: a.params.params(),
+        field: a.params.hedac_field,
+        view_range: a.view_range,
+        round_limit: None,
+    };
+    let animate = a.render && std::io::stdout().is_terminal();
+    let mut show = |round: u32, pic: &str| {
+        let mut out = std::io::stdout().lock();
+        if animate {
+            let _ = write!(out, "\x1b[2J\x1b[H");
+        }
+        let _ = writeln!(out, "{pic}");
+        if animate && round > 0 {
+            std::thread::sleep(std::time::Duration::from_millis(60));
+        }
+    };
+    let record = Record {
+        trace: false,
+        on_round: if a.render { Some(&mut show) } else { None },
+    };
+    let r = simulate(&maze, &starts, &spec, record)?;
+    if a.json {
+        println!("{}", serde_json::to_string(&r)?);
+        return Ok(());
+    }
+    println!(
+        "method {}  maze {}x{} p={} seed={}  agents {}  view range {}",
+        a.method, maze.rows, maze.cols, o.obstacle_prob, o.seed, a.agents, a.view_range
+    );
+    println!("stopped          {}", r.stopped);
+    println!("rounds           {}", r.rounds);
+    println!("cost             {}", r.cost);
+    println!("coverage         {:.4}", r.coverage);
+    println!("efficiency       {:.4}", r.efficiency);
+    println!("map quality      {:.4}", r.map_quality);
+    println!("planning time    {:.6} s", r.planning_s);
+    println!(
+        "exploration time {:.6} s  (planning / agents x rounds)",
+        r.exploration_time_s
+    );
+    Ok(())
+}
+
+fn cmd_replay(files: &[PathBuf]) -> ExitCode {
+    let mut failed = false;
+    let mut out = std::io::stdout().lock();
+    for f in files {
+        let line = Scenario::from_file(f)
+            .map_err(|e| e.to_string())
+            .and_then(|s| {
+                let r = replay(&s).map_err(|e| e.to_string())?;
+                let mut v = serde_json::to_value(&r).map_err(|e| e.to_string())?;
+                if let Some(o) = v.as_object_mut() {
+                    o.insert("name".into(), s.name.clone().into());
+                }
+                serde_json::to_string(&v).map_err(|e| e.to_string())
+            });
+        match line {
+            Ok(l) => {
+                if writeln!(out, "{l}").is_err() {
+                    return ExitCode::from(2);
+                }
+            }
+            Err(e) => {
+                let _ = out.flush();
+                eprintln!("mazeswarm: {}: {e}", f.display());
+                failed = true;
+            }
+        }
+    }
+    if failed {
+        ExitCode::from(2)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn cmd_maze(a: MazeArgs) -> anyhow::Result<()> {
+    let o = &a.maze;
+    let agents = a.agents.map_or(1, usize::from);
+    let (maze, starts) = Maze::generate(o.size.into(), o.obstacle_prob, agents, o.seed)?;
+    if a.agents.is_none() {
+        for row in maze.to_rows() {
+            println!("{row}");
+        }
+        return Ok(());
+    }
+    let name = format!(
+        "{}-{}x{}-p{}-a{}-seed{}",
+        a.method, maze.rows, maze.cols, o.obstacle_prob, agents, o.seed
+    );
+    let scenario = serde_json::json!({
+        "name": name,
+        "method": a.method.name(),
+        "params": { "view_range": 2 },
+        "maze": maze.to_rows(),
+        "starts": starts.iter().map(|&(r, c)| [r, c]).collect::<Vec<_>>(),
+    });
+    println!("{}", serde_json::to_string(&scenario)?);
+    Ok(())
+}
