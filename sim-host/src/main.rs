@@ -180,7 +180,7 @@ fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
         round_limit: None,
     };
     let animate = a.render && std::io::stdout().is_terminal();
-    let mut show = |round: u32, pic: &str| {
+    let mut show = move |round: u32, pic: &str| {
         let mut out = std::io::stdout().lock();
         if animate {
             let _ = write!(out, "\x1b[2J\x1b[H");
