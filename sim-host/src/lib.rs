@@ -7,4 +7,4 @@ pub mod scenario;
 pub mod sim;
 
 pub use scenario::{Scenario, ScenarioError};
-pub use sim::{FieldType, Maze, MethodSpec, Record, RunResult, SimError, replay, simulate};
+pub use sim::{FieldType, Maze, MethodSpec, Record, RunResult, SimError, replay, replay_line, simulate};

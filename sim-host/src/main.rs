@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand};
 use mazeswarm_core::MethodKind;
 use mazeswarm_core::methods::Params;
 use mazeswarm_sim::sim::{FieldType, Maze, MethodSpec, Record, simulate};
-use mazeswarm_sim::{Scenario, replay};
+use mazeswarm_sim::replay_line;
 
 /// Multi-robot exploration of unknown mazes: the SETN 2024 cost-utility method (cu_new) and
 /// its six baselines, on the same no_std planner that runs on a robot.
@@ -45,7 +45,7 @@ struct MazeOpts {
     #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u16).range(3..=255))]
     size: u16,
     /// Obstacle probability p in [0, 1]: 0.85 gives corridors, 0.15 an almost open room.
-    #[arg(long, default_value_t = 0.85, value_parser = parse_prob)]
+    #[arg(long, default_value_t = 0.85, allow_negative_numbers = true, value_parser = parse_prob)]
     obstacle_prob: f64,
     /// Seed of the maze and the starts.
     #[arg(long, default_value_t = 1)]
@@ -79,10 +79,10 @@ struct RunArgs {
 #[derive(Args, Debug, Clone, Copy)]
 struct ParamArgs {
     /// Lambda of cu_new (default 0.2) and cu_jgr (default 0.8); >= 0.
-    #[arg(long, value_parser = parse_lambda)]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_lambda)]
     lambda: Option<f64>,
     /// HEDAC's alpha (> 0).
-    #[arg(long, default_value_t = 10.0, value_parser = parse_alpha)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = parse_alpha)]
     hedac_alpha: f64,
     /// HEDAC's Jacobi sweeps per round.
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(0..=100_000))]
@@ -147,7 +147,21 @@ fn parse_alpha(s: &str) -> Result<f64, String> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version.
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            // One line naming the problem, as for every other bad input.
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            eprintln!("mazeswarm: {}", first.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
     let result = match cli.command {
         Command::Run(a) => cmd_run(a),
         Command::Replay { files } => return cmd_replay(&files),
@@ -221,17 +235,7 @@ fn cmd_replay(files: &[PathBuf]) -> ExitCode {
     let mut failed = false;
     let mut out = std::io::stdout().lock();
     for f in files {
-        let line = Scenario::from_file(f)
-            .map_err(|e| e.to_string())
-            .and_then(|s| {
-                let r = replay(&s).map_err(|e| e.to_string())?;
-                let mut v = serde_json::to_value(&r).map_err(|e| e.to_string())?;
-                if let Some(o) = v.as_object_mut() {
-                    o.insert("name".into(), s.name.clone().into());
-                }
-                serde_json::to_string(&v).map_err(|e| e.to_string())
-            });
-        match line {
+        match replay_line(f) {
             Ok(l) => {
                 if writeln!(out, "{l}").is_err() {
                     return ExitCode::from(2);
@@ -244,11 +248,7 @@ fn cmd_replay(files: &[PathBuf]) -> ExitCode {
             }
         }
     }
-    if failed {
-        ExitCode::from(2)
-    } else {
-        ExitCode::SUCCESS
-    }
+    if failed { ExitCode::from(2) } else { ExitCode::SUCCESS }
 }
 
 fn cmd_maze(a: MazeArgs) -> anyhow::Result<()> {

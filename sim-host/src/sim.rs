@@ -466,3 +466,16 @@ pub fn replay(s: &Scenario) -> Result<RunResult, SimError> {
         },
     )
 }
+
+/// Reads and replays one scenario file: the JSON line `mazeswarm replay` prints for it, with
+/// the scenario's `name` first, or what is wrong with the file.
+pub fn replay_line(path: &std::path::Path) -> Result<String, String> {
+    let s = Scenario::from_file(path).map_err(|e| e.to_string())?;
+    let r = replay(&s).map_err(|e| e.to_string())?;
+    let mut line = serde_json::Map::new();
+    line.insert("name".into(), s.name.into());
+    if let serde_json::Value::Object(o) = serde_json::to_value(&r).map_err(|e| e.to_string())? {
+        line.extend(o);
+    }
+    serde_json::to_string(&line).map_err(|e| e.to_string())
+}

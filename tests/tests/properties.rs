@@ -1,0 +1,144 @@
+//! Properties of the planner on random generated mazes, sizes, densities, team sizes and
+//! seeds, checked against plain models written here.
+
+use mazeswarm_core::grid::{Cell, Grid, Terrain};
+use mazeswarm_core::map::{Knowledge, KnownMap};
+use mazeswarm_core::methods::{AnyMethod, Params};
+use mazeswarm_core::search::{Bfs, Blocking, INF};
+use mazeswarm_core::{Config, Explorer, MethodKind, Step, StopReason, maze};
+use mazeswarm_tests::plain_bfs;
+use proptest::prelude::*;
+use rand_core::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+const C: usize = 1024;
+const A: usize = 16;
+
+type Ex = Explorer<C, A, AnyMethod<C, A, Xoshiro256PlusPlus>>;
+
+fn world(size: usize, p: f64, agents: usize, seed: u64) -> (Grid<C>, heapless::Vec<Cell, A>) {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let g: Grid<C> = maze::generate(size, size, p, &mut rng).unwrap();
+    let mut starts = heapless::Vec::new();
+    maze::place_agents(&g, agents, &mut rng, &mut starts).unwrap();
+    (g, starts)
+}
+
+fn explorer(kind: MethodKind, g: &Grid<C>, starts: &[Cell], seed: u64) -> Ex {
+    let m = AnyMethod::new(kind, &Params::default(), Xoshiro256PlusPlus::seed_from_u64(seed)).unwrap();
+    Explorer::new(g, starts, m, Config::default()).unwrap()
+}
+
+/// Every known cell holds its true value; agents are on distinct free cells.
+fn check_invariants(ex: &Ex, g: &Grid<C>) -> Result<(), TestCaseError> {
+    let map = ex.map();
+    for c in g.dims().cells() {
+        match map.knowledge(c) {
+            Knowledge::Unknown => {}
+            Knowledge::Free => prop_assert_eq!(g.terrain(c), Terrain::Free),
+            Knowledge::Wall => prop_assert_eq!(g.terrain(c), Terrain::Wall),
+        }
+    }
+    let pos = ex.positions();
+    for (i, &p) in pos.iter().enumerate() {
+        prop_assert!(g.is_free(p), "agent {} on a wall", i);
+        prop_assert!(map.is_occupied(p));
+        prop_assert!(!pos[..i].contains(&p), "agent {} shares a cell", i);
+    }
+    Ok(())
+}
+
+fn arb_world() -> impl Strategy<Value = (usize, f64, usize, u64)> {
+    (5usize..=25, prop_oneof![Just(0.15), Just(0.85), 0.0..=1.0f64], 1usize..=10, any::<u64>())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// The planner's distances equal a plain breadth-first search, with and without agents
+    /// blocking, on maps with random knowledge and random occupied cells.
+    #[test]
+    fn distances_match_plain_bfs((size, p, _a, seed) in arb_world(), know in 0.0..=1.0f64, occ in 0.0..0.3f64) {
+        let (g, _) = world(size, p, 1, seed);
+        let d = g.dims();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x9e37);
+        let mut m: KnownMap<C> = KnownMap::new(d).unwrap();
+        for c in d.cells() {
+            if mazeswarm_core::unit_f64(&mut rng) < know {
+                m.learn(c, g.terrain(c));
+            }
+            if g.is_free(c) && mazeswarm_core::unit_f64(&mut rng) < occ {
+                m.set_occupied(c, true);
+            }
+        }
+        let free: Vec<Cell> = d.cells().filter(|&c| g.is_free(c)).collect();
+        let start = free[(rng.next_u32() as usize) % free.len()];
+        let mut bfs: Bfs<C> = Bfs::new();
+        for blocking in [Blocking::Agents, Blocking::NoAgents] {
+            let open: Vec<bool> = d.cells().map(|c| m.is_passable(c, blocking == Blocking::Agents)).collect();
+            let want = plain_bfs(d.rows(), d.cols(), &open, start.index());
+            bfs.run(&m, start, blocking, None);
+            for c in d.cells() {
+                let got = bfs.dist()[c.index()];
+                prop_assert_eq!(want[c.index()], (got != INF).then_some(u32::from(got)));
+            }
+        }
+    }
+
+    /// Step by step, for every method: sensing writes only true values, no two agents share
+    /// a cell, none stands on a wall, and every generated maze ends explored.
+    #[test]
+    fn every_method_explores_truthfully((size, p, agents, seed) in arb_world(), k in 0usize..7) {
+        let kind = MethodKind::ALL[k];
+        let (mut g, starts) = world(size, p, agents.min(4), seed);
+        let mut ex = explorer(kind, &g, &starts, seed);
+        let mut steps = 0u64;
+        let reason = loop {
+            let Ok(step) = ex.step_agent(&mut g);
+            check_invariants(&ex, &g)?;
+            steps += 1;
+            if let Step::Finished(r) = step {
+                break r;
+            }
+        };
+        prop_assert_eq!(reason, StopReason::Explored, "{} after {} steps", kind, steps);
+        prop_assert!(ex.map().is_complete());
+        prop_assert!(ex.rounds() <= ex.round_limit());
+    }
+
+    /// cu_new never gives two agents the same goal while at least as many cells are unknown
+    /// as there are agents.
+    #[test]
+    fn cu_new_goals_are_distinct((size, p, agents, seed) in arb_world()) {
+        let (mut g, starts) = world(size, p, agents, seed);
+        let mut ex = explorer(MethodKind::CuNew, &g, &starts, seed);
+        let Ok(()) = ex.begin(&mut g);
+        loop {
+            if ex.map().unknown_count() >= starts.len() {
+                let goals = ex.team().goals();
+                for (i, gl) in goals.iter().enumerate() {
+                    let own = *gl == ex.positions()[i];
+                    prop_assert!(own || !goals[..i].contains(gl), "goal {:?} shared", gl);
+                }
+            }
+            let Ok(done) = ex.step_round(&mut g);
+            if done.is_some() {
+                break;
+            }
+        }
+        prop_assert_eq!(ex.stop_reason(), Some(StopReason::Explored));
+    }
+
+    /// cu_new and nf explore every generated maze to coverage 1, with up to 10 agents.
+    #[test]
+    fn cu_new_and_nf_explore_fully((size, p, agents, seed) in arb_world()) {
+        let (g, starts) = world(size, p, agents, seed);
+        for kind in [MethodKind::CuNew, MethodKind::Nf] {
+            let mut w = g.clone();
+            let mut ex = explorer(kind, &g, &starts, seed);
+            let Ok(r) = ex.run(&mut w);
+            prop_assert_eq!(r, StopReason::Explored);
+            prop_assert_eq!(ex.map().coverage(), 1.0);
+        }
+    }
+}
