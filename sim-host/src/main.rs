@@ -7,8 +7,8 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use mazeswarm_core::MethodKind;
 use mazeswarm_core::methods::Params;
-use mazeswarm_sim::sim::{FieldType, Maze, MethodSpec, Record, simulate};
 use mazeswarm_sim::replay_line;
+use mazeswarm_sim::sim::{FieldType, Maze, MethodSpec, Record, simulate};
 
 /// Multi-robot exploration of unknown mazes: the SETN 2024 cost-utility method (cu_new) and
 /// its six baselines, on the same no_std planner that runs on a robot.
@@ -37,6 +37,19 @@ enum Command {
     },
     /// Print a generated maze (one row per line), or a whole scenario with --agents.
     Maze(MazeArgs),
+    /// Measure: golden replay time against the published code's, and agent-steps per second
+    /// of every method on 15x15 mazes. Prints Markdown (see BENCHMARKS.md).
+    Bench {
+        /// Directory of golden scenarios.
+        #[arg(long, default_value = "../shared/reference/golden")]
+        goldens: PathBuf,
+        /// Replays of each golden file.
+        #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..))]
+        repeats: u32,
+        /// Generated mazes per (method, p, agents) cell.
+        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: u32,
+    },
 }
 
 #[derive(Args, Debug, Clone)]
@@ -166,6 +179,13 @@ fn main() -> ExitCode {
         Command::Run(a) => cmd_run(a),
         Command::Replay { files } => return cmd_replay(&files),
         Command::Maze(a) => cmd_maze(a),
+        Command::Bench {
+            goldens,
+            repeats,
+            runs,
+        } => mazeswarm_sim::bench::report(&goldens, repeats, runs)
+            .map(|md| print!("{md}"))
+            .map_err(anyhow::Error::msg),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -248,7 +268,11 @@ fn cmd_replay(files: &[PathBuf]) -> ExitCode {
             }
         }
     }
-    if failed { ExitCode::from(2) } else { ExitCode::SUCCESS }
+    if failed {
+        ExitCode::from(2)
+    } else {
+        ExitCode::SUCCESS
+    }
 }
 
 fn cmd_maze(a: MazeArgs) -> anyhow::Result<()> {

@@ -9,7 +9,9 @@ fn bin() -> Command {
 }
 
 fn golden(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/golden").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/reference/golden")
+        .join(name)
 }
 
 fn tmp(name: &str, text: &str) -> PathBuf {
@@ -32,15 +34,32 @@ fn one_line_error(out: &Output, needle: &str) {
 #[test]
 fn replay_prints_one_json_line_per_file_in_order() {
     let files = ["nf-pocket-v.json", "cu_new-pocket-v.json"];
-    let out = bin().arg("replay").args(files.map(golden)).output().unwrap();
+    let out = bin()
+        .arg("replay")
+        .args(files.map(golden))
+        .output()
+        .unwrap();
     assert!(out.status.success(), "{out:?}");
     let text = String::from_utf8(out.stdout).unwrap();
-    let lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert_eq!(lines.len(), 2);
     assert_eq!(lines[0]["name"], "nf-pocket-v");
     assert_eq!(lines[1]["name"], "cu_new-pocket-v");
     for l in &lines {
-        for key in ["method", "rounds", "cost", "stopped", "coverage", "efficiency", "trace", "goals", "planning_s"] {
+        for key in [
+            "method",
+            "rounds",
+            "cost",
+            "stopped",
+            "coverage",
+            "efficiency",
+            "trace",
+            "goals",
+            "planning_s",
+        ] {
             assert!(l.get(key).is_some(), "missing {key}");
         }
     }
@@ -51,22 +70,50 @@ fn replay_prints_one_json_line_per_file_in_order() {
 fn replay_reports_bad_files_and_keeps_good_ones() {
     let cases = [
         ("notjson.json", "{", "not valid JSON"),
-        ("ragged.json", r######"{"method":"nf","maze":["###","#.","###"],"starts":[[1,1]]}"######, "ragged"),
-        ("method.json", r######"{"method":"astar","maze":["###","#.#","###"],"starts":[[1,1]]}"######, "unknown method"),
-        ("wall.json", r######"{"method":"nf","maze":["###","#.#","###"],"starts":[[0,0]]}"######, "on a wall"),
-        ("open.json", r######"{"method":"nf","maze":["#.#","#.#","###"],"starts":[[1,1]]}"######, "outer ring"),
-        ("param.json", r######"{"method":"nf","params":{"speed":1},"maze":["###","#.#","###"],"starts":[[1,1]]}"######, "unknown parameter"),
+        (
+            "ragged.json",
+            r######"{"method":"nf","maze":["###","#.","###"],"starts":[[1,1]]}"######,
+            "ragged",
+        ),
+        (
+            "method.json",
+            r######"{"method":"astar","maze":["###","#.#","###"],"starts":[[1,1]]}"######,
+            "unknown method",
+        ),
+        (
+            "wall.json",
+            r######"{"method":"nf","maze":["###","#.#","###"],"starts":[[0,0]]}"######,
+            "on a wall",
+        ),
+        (
+            "open.json",
+            r######"{"method":"nf","maze":["#.#","#.#","###"],"starts":[[1,1]]}"######,
+            "outer ring",
+        ),
+        (
+            "param.json",
+            r######"{"method":"nf","params":{"speed":1},"maze":["###","#.#","###"],"starts":[[1,1]]}"######,
+            "unknown parameter",
+        ),
     ];
     for (name, text, needle) in cases {
         let bad = tmp(name, text);
-        let out = bin().arg("replay").arg(golden("nf-pocket-v.json")).arg(&bad).output().unwrap();
+        let out = bin()
+            .arg("replay")
+            .arg(golden("nf-pocket-v.json"))
+            .arg(&bad)
+            .output()
+            .unwrap();
         one_line_error(&out, needle);
         assert!(String::from_utf8_lossy(&out.stderr).contains(name));
         let stdout = String::from_utf8(out.stdout).unwrap();
         assert_eq!(stdout.lines().count(), 1, "the good file still prints");
         assert!(stdout.ends_with('\n'));
     }
-    let out = bin().args(["replay", "/nonexistent/x.json"]).output().unwrap();
+    let out = bin()
+        .args(["replay", "/nonexistent/x.json"])
+        .output()
+        .unwrap();
     one_line_error(&out, "cannot read");
 }
 
@@ -96,15 +143,24 @@ fn run_and_maze_work_with_defaults() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("stopped          explored"), "{text}");
-    let out = bin().args(["run", "--json", "--method", "hedac"]).output().unwrap();
+    let out = bin()
+        .args(["run", "--json", "--method", "hedac"])
+        .output()
+        .unwrap();
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["method"], "hedac");
-    let out = bin().args(["maze", "--size", "9", "--seed", "3"]).output().unwrap();
+    let out = bin()
+        .args(["maze", "--size", "9", "--seed", "3"])
+        .output()
+        .unwrap();
     let rows: Vec<&str> = std::str::from_utf8(&out.stdout).unwrap().lines().collect();
     assert_eq!(rows.len(), 9);
     assert!(rows.iter().all(|r| r.len() == 9));
     // A generated scenario replays.
-    let out = bin().args(["maze", "--agents", "3", "--method", "nf"]).output().unwrap();
+    let out = bin()
+        .args(["maze", "--agents", "3", "--method", "nf"])
+        .output()
+        .unwrap();
     let f = tmp("gen.json", std::str::from_utf8(&out.stdout).unwrap());
     let out = bin().arg("replay").arg(f).output().unwrap();
     assert!(out.status.success(), "{out:?}");

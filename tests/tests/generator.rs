@@ -35,11 +35,17 @@ proptest! {
 
 #[test]
 fn different_seeds_differ() {
-    assert_ne!(gen_maze(15, 0.85, 1).to_string(), gen_maze(15, 0.85, 2).to_string());
+    assert_ne!(
+        gen_maze(15, 0.85, 1).to_string(),
+        gen_maze(15, 0.85, 2).to_string()
+    );
 }
 
 fn mean_free(p: f64, n: u64) -> f64 {
-    (0..n).map(|s| gen_maze(15, p, 1_000_000 + s).free_count() as f64).sum::<f64>() / n as f64
+    (0..n)
+        .map(|s| gen_maze(15, p, 1_000_000 + s).free_count() as f64)
+        .sum::<f64>()
+        / n as f64
 }
 
 #[test]

@@ -24,11 +24,19 @@ fn check_exact(method: &str) {
         let cov = got["coverage"].as_f64().unwrap();
         assert!((cov - expected["coverage"].as_f64().unwrap()).abs() < 1e-12);
         let eff = got["published_efficiency"].as_f64().unwrap();
-        assert!((eff - expected["efficiency"].as_f64().unwrap()).abs() < 1e-9, "{}", f.display());
+        assert!(
+            (eff - expected["efficiency"].as_f64().unwrap()).abs() < 1e-9,
+            "{}",
+            f.display()
+        );
         if method == "hedac" {
             assert!(got.get("goals").is_none(), "hedac has no goals");
         } else {
-            assert!(expected.get("goals").is_some(), "{} has no goals", f.display());
+            assert!(
+                expected.get("goals").is_some(),
+                "{} has no goals",
+                f.display()
+            );
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -78,5 +86,9 @@ fn cu_mnm_explores_every_golden_and_matches_mean_rounds() {
         theirs += golden["expected"]["rounds"].as_f64().unwrap();
     }
     let rel = (ours - theirs).abs() / theirs;
-    assert!(rel <= 0.10, "cu_mnm mean rounds differ by {:.1}%", rel * 100.0);
+    assert!(
+        rel <= 0.10,
+        "cu_mnm mean rounds differ by {:.1}%",
+        rel * 100.0
+    );
 }

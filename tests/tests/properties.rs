@@ -25,7 +25,12 @@ fn world(size: usize, p: f64, agents: usize, seed: u64) -> (Grid<C>, heapless::V
 }
 
 fn explorer(kind: MethodKind, g: &Grid<C>, starts: &[Cell], seed: u64) -> Ex {
-    let m = AnyMethod::new(kind, &Params::default(), Xoshiro256PlusPlus::seed_from_u64(seed)).unwrap();
+    let m = AnyMethod::new(
+        kind,
+        &Params::default(),
+        Xoshiro256PlusPlus::seed_from_u64(seed),
+    )
+    .unwrap();
     Explorer::new(g, starts, m, Config::default()).unwrap()
 }
 
@@ -49,7 +54,12 @@ fn check_invariants(ex: &Ex, g: &Grid<C>) -> Result<(), TestCaseError> {
 }
 
 fn arb_world() -> impl Strategy<Value = (usize, f64, usize, u64)> {
-    (5usize..=25, prop_oneof![Just(0.15), Just(0.85), 0.0..=1.0f64], 1usize..=10, any::<u64>())
+    (
+        5usize..=25,
+        prop_oneof![Just(0.15), Just(0.85), 0.0..=1.0f64],
+        1usize..=10,
+        any::<u64>(),
+    )
 }
 
 proptest! {

@@ -1,0 +1,168 @@
+//! `mazeswarm bench`: the benchmarks behind BENCHMARKS.md — replay time of the golden
+//! scenarios against the published code's own time, and agent-steps per second per method.
+//!
+//! These are measurements, not tests: nothing here passes or fails.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use mazeswarm_core::MethodKind;
+use mazeswarm_core::methods::Params;
+
+use crate::scenario::Scenario;
+use crate::sim::{FieldType, Maze, MethodSpec, Record, replay, simulate};
+
+/// One golden file's timing.
+#[derive(Clone, Debug)]
+pub struct GoldenTiming {
+    /// Scenario name.
+    pub name: String,
+    /// Method.
+    pub method: MethodKind,
+    /// Our mean wall time per replay, seconds.
+    pub ours_s: f64,
+    /// The published code's time, seconds.
+    pub reference_s: f64,
+}
+
+/// Replays every `*.json` in `dir` `repeats` times and times it.
+pub fn time_goldens(dir: &Path, repeats: u32) -> Result<Vec<GoldenTiming>, String> {
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    let mut out = Vec::new();
+    for f in files {
+        let s = Scenario::from_file(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+        let reference_s = s
+            .expected
+            .as_ref()
+            .and_then(|e| e.get("reference_wall_s"))
+            .and_then(|v| v.as_f64())
+            .unwrap_or(f64::NAN);
+        let t = Instant::now();
+        for _ in 0..repeats.max(1) {
+            replay(&s).map_err(|e| format!("{}: {e}", f.display()))?;
+        }
+        out.push(GoldenTiming {
+            name: s.name.clone(),
+            method: s.method,
+            ours_s: t.elapsed().as_secs_f64() / f64::from(repeats.max(1)),
+            reference_s,
+        });
+    }
+    Ok(out)
+}
+
+/// Agent-steps per second of `kind` on `runs` generated mazes of `size` for each `p`.
+pub fn steps_per_second(
+    kind: MethodKind,
+    field: FieldType,
+    size: usize,
+    agents: usize,
+    p: f64,
+    runs: u32,
+) -> Result<f64, String> {
+    let spec = MethodSpec {
+        kind,
+        params: Params::default(),
+        field,
+        view_range: 2,
+        round_limit: None,
+    };
+    let mut steps = 0u64;
+    let mut secs = 0.0;
+    for run in 0..runs {
+        let (maze, starts) = Maze::generate(size, p, agents, 0xbe9c_0000 + u64::from(run))
+            .map_err(|e| e.to_string())?;
+        let t = Instant::now();
+        let r = simulate(&maze, &starts, &spec, Record::default()).map_err(|e| e.to_string())?;
+        secs += t.elapsed().as_secs_f64();
+        steps += u64::from(r.rounds) * agents as u64;
+    }
+    Ok(steps as f64 / secs.max(1e-12))
+}
+
+/// The whole benchmark as Markdown.
+pub fn report(golden_dir: &Path, repeats: u32, runs: u32) -> Result<String, String> {
+    let mut md = String::new();
+    let timings = time_goldens(golden_dir, repeats)?;
+    let _ = writeln!(
+        md,
+        "### Golden replays ({} files, mean of {repeats} replays each)\n",
+        timings.len()
+    );
+    let _ = writeln!(
+        md,
+        "| method | files | ours (ms, total) | published (ms, total) | speed-up |"
+    );
+    let _ = writeln!(md, "|---|---:|---:|---:|---:|");
+    let (mut all_ours, mut all_ref) = (0.0, 0.0);
+    for m in MethodKind::ALL {
+        let ts: Vec<_> = timings.iter().filter(|t| t.method == m).collect();
+        if ts.is_empty() {
+            continue;
+        }
+        let ours: f64 = ts.iter().map(|t| t.ours_s).sum();
+        let theirs: f64 = ts.iter().map(|t| t.reference_s).sum();
+        all_ours += ours;
+        all_ref += theirs;
+        let _ = writeln!(
+            md,
+            "| {m} | {} | {:.3} | {:.1} | {:.0}x |",
+            ts.len(),
+            ours * 1e3,
+            theirs * 1e3,
+            theirs / ours
+        );
+    }
+    let _ = writeln!(
+        md,
+        "| **all** | {} | {:.3} | {:.1} | {:.0}x |\n",
+        timings.len(),
+        all_ours * 1e3,
+        all_ref * 1e3,
+        all_ref / all_ours
+    );
+    let _ = writeln!(
+        md,
+        "### Agent-steps per second, 15x15, {runs} generated mazes per cell\n"
+    );
+    let _ = writeln!(
+        md,
+        "| method | p=0.85, 1 agent | p=0.85, 10 agents | p=0.15, 1 agent | p=0.15, 10 agents |"
+    );
+    let _ = writeln!(md, "|---|---:|---:|---:|---:|");
+    let rows: Vec<(MethodKind, FieldType, &str)> = MethodKind::ALL
+        .into_iter()
+        .map(|m| (m, FieldType::F64, m.name()))
+        .chain([
+            (MethodKind::Hedac, FieldType::F32, "hedac (f32)"),
+            (MethodKind::Hedac, FieldType::Fixed, "hedac (I16F16)"),
+        ])
+        .collect();
+    for (m, field, label) in rows {
+        let mut line = format!("| {label} |");
+        for p in [0.85, 0.15] {
+            for agents in [1, 10] {
+                let sps = steps_per_second(m, field, 15, agents, p, runs)?;
+                let _ = write!(line, " {} |", human(sps));
+            }
+        }
+        let _ = writeln!(md, "{line}");
+    }
+    Ok(md)
+}
+
+fn human(v: f64) -> String {
+    if v >= 1e6 {
+        format!("{:.2} M", v / 1e6)
+    } else if v >= 1e3 {
+        format!("{:.1} k", v / 1e3)
+    } else {
+        format!("{v:.0}")
+    }
+}
