@@ -166,3 +166,127 @@ fn human(v: f64) -> String {
         format!("{v:.0}")
     }
 }
+
+/// How one HEDAC field type fares against `f64` on a set of scenarios.
+#[derive(Clone, Debug, Default)]
+struct FieldTally {
+    decisions: u64,
+    agreeing: u64,
+    identical_runs: u32,
+    rounds: u64,
+    explored: u32,
+}
+
+/// HEDAC with `f32` and 16.16 fixed point against `f64`: on every f64 decision, whether the
+/// other type picks the same cell from the same state; then whole runs of each type, their
+/// rounds and whether the trace is identical. Scenarios: the hedac goldens in `golden_dir`
+/// and `runs` generated 15x15 mazes per density (agents 1, 2, 4, 6, 8, 10 in turn).
+pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
+    use mazeswarm_core::grid::Grid;
+    use mazeswarm_core::methods::Hedac;
+    use mazeswarm_core::search::Bfs;
+    use mazeswarm_core::{Cell, Config, Explorer, Method, Step};
+
+    const C: usize = 1024;
+    const A: usize = 16;
+    let mut sets: Vec<(String, Vec<(Maze, Vec<(usize, usize)>)>)> = Vec::new();
+    let mut goldens = Vec::new();
+    let mut files: Vec<_> = std::fs::read_dir(golden_dir)
+        .map_err(|e| format!("{}: {e}", golden_dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("hedac-")))
+        .collect();
+    files.sort();
+    for f in files {
+        let s = Scenario::from_file(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+        goldens.push((Maze::from_rows(&s.maze), s.starts));
+    }
+    sets.push((format!("hedac goldens ({})", goldens.len()), goldens));
+    for p in [0.85, 0.15] {
+        let mut v = Vec::new();
+        for run in 0..runs {
+            let agents = [1, 2, 4, 6, 8, 10][run as usize % 6];
+            v.push(Maze::generate(15, p, agents, 0x4ed0_0000 + u64::from(run)).map_err(|e| e.to_string())?);
+        }
+        sets.push((format!("15x15, p = {p} ({runs})"), v));
+    }
+
+    let mut md = String::from(
+        "| scenarios | field | f64 decisions reproduced | runs with the f64 trace | mean rounds (f64) | explored |\n|---|---|---:|---:|---:|---:|\n",
+    );
+    for (label, cases) in &sets {
+        let mut t32 = FieldTally::default();
+        let mut tfx = FieldTally::default();
+        let mut t64 = FieldTally::default();
+        for (maze, starts) in cases {
+            let mut grid: Grid<C> = maze.to_grid().map_err(|e| e.to_string())?;
+            let d = grid.dims();
+            let cells: Vec<Cell> = starts.iter().filter_map(|&(r, c)| d.cell(r, c)).collect();
+            let mut ex: Box<Explorer<C, A, Hedac<f64, C>>> = Box::new(
+                Explorer::new(&grid, &cells, Hedac::new(10.0, 100), Config::default()).map_err(|e| e.to_string())?,
+            );
+            let mut h32: Box<Hedac<f32, C>> = Box::new(Hedac::new(10.0, 100));
+            let mut hfx: Box<Hedac<fixed::types::I16F16, C>> = Box::new(Hedac::new(10.0, 100));
+            let mut bfs: Box<Bfs<C>> = Box::new(Bfs::new());
+            let Ok(()) = ex.begin(&mut grid);
+            loop {
+                if !ex.in_round() {
+                    h32.compute(ex.team());
+                    hfx.compute(ex.team());
+                }
+                let agent = ex.next_agent();
+                let c32 = Method::<C, A>::next_cell(&mut *h32, ex.team(), agent, &mut bfs);
+                let cfx = Method::<C, A>::next_cell(&mut *hfx, ex.team(), agent, &mut bfs);
+                let Ok(step) = ex.step_agent(&mut grid);
+                let chosen = match step {
+                    Step::Finished(_) => break,
+                    Step::Moved { to, .. } => Some(to),
+                    Step::Stayed { .. } => None,
+                };
+                for (t, c) in [(&mut t32, c32), (&mut tfx, cfx)] {
+                    t.decisions += 1;
+                    t.agreeing += u64::from(c == chosen);
+                }
+            }
+            let record = || Record {
+                trace: true,
+                on_round: None,
+            };
+            let spec = |field| MethodSpec {
+                kind: MethodKind::Hedac,
+                params: Params::default(),
+                field,
+                view_range: 2,
+                round_limit: None,
+            };
+            let r64 = simulate(maze, starts, &spec(FieldType::F64), record()).map_err(|e| e.to_string())?;
+            t64.rounds += u64::from(r64.rounds);
+            t64.explored += u32::from(r64.stopped == "explored");
+            for (t, field) in [(&mut t32, FieldType::F32), (&mut tfx, FieldType::Fixed)] {
+                let r = simulate(maze, starts, &spec(field), record()).map_err(|e| e.to_string())?;
+                t.rounds += u64::from(r.rounds);
+                t.identical_runs += u32::from(r.trace == r64.trace);
+                t.explored += u32::from(r.stopped == "explored");
+            }
+        }
+        let n = cases.len().max(1) as f64;
+        let _ = writeln!(
+            md,
+            "| {label} | f64 | 100% | 100% | {:.2} | {:.0}% |",
+            t64.rounds as f64 / n,
+            100.0 * f64::from(t64.explored) / n
+        );
+        for (name, t) in [("f32", &t32), ("I16F16", &tfx)] {
+            let _ = writeln!(
+                md,
+                "| {label} | {name} | {:.2}% | {:.1}% | {:.2} ({:+.1}%) | {:.0}% |",
+                100.0 * t.agreeing as f64 / t.decisions.max(1) as f64,
+                100.0 * f64::from(t.identical_runs) / n,
+                t.rounds as f64 / n,
+                100.0 * (t.rounds as f64 - t64.rounds as f64) / (t64.rounds as f64).max(1.0),
+                100.0 * f64::from(t.explored) / n
+            );
+        }
+    }
+    Ok(md)
+}

@@ -37,9 +37,16 @@ enum Command {
     },
     /// Print a generated maze (one row per line), or a whole scenario with --agents.
     Maze(MazeArgs),
-    /// Measure: golden replay time against the published code's, and agent-steps per second
-    /// of every method on 15x15 mazes. Prints Markdown (see BENCHMARKS.md).
-    Bench {
+    /// Measurements behind BENCHMARKS.md (Markdown on stdout).
+    #[command(subcommand)]
+    Bench(BenchCommand),
+}
+
+#[derive(Subcommand, Debug)]
+enum BenchCommand {
+    /// Golden replay time against the published code's, and agent-steps per second of every
+    /// method on 15x15 mazes with 1 and 10 agents.
+    Speed {
         /// Directory of golden scenarios.
         #[arg(long, default_value = "../shared/reference/golden")]
         goldens: PathBuf,
@@ -47,6 +54,16 @@ enum Command {
         #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..))]
         repeats: u32,
         /// Generated mazes per (method, p, agents) cell.
+        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: u32,
+    },
+    /// How often HEDAC with an f32 or 16.16 fixed-point field reproduces the f64 decisions,
+    /// on the hedac goldens and generated 15x15 mazes.
+    HedacField {
+        /// Directory of golden scenarios.
+        #[arg(long, default_value = "../shared/reference/golden")]
+        goldens: PathBuf,
+        /// Generated mazes per density.
         #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
         runs: u32,
     },
@@ -179,13 +196,16 @@ fn main() -> ExitCode {
         Command::Run(a) => cmd_run(a),
         Command::Replay { files } => return cmd_replay(&files),
         Command::Maze(a) => cmd_maze(a),
-        Command::Bench {
-            goldens,
-            repeats,
-            runs,
-        } => mazeswarm_sim::bench::report(&goldens, repeats, runs)
-            .map(|md| print!("{md}"))
-            .map_err(anyhow::Error::msg),
+        Command::Bench(b) => match b {
+            BenchCommand::Speed {
+                goldens,
+                repeats,
+                runs,
+            } => mazeswarm_sim::bench::report(&goldens, repeats, runs),
+            BenchCommand::HedacField { goldens, runs } => mazeswarm_sim::bench::hedac_fields(&goldens, runs),
+        }
+        .map(|md| print!("{md}"))
+        .map_err(anyhow::Error::msg),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

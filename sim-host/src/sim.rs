@@ -65,7 +65,7 @@ impl Maze {
         }
     }
 
-    fn to_grid<const C: usize>(&self) -> Result<Grid<C>, SetupError> {
+    pub(crate) fn to_grid<const C: usize>(&self) -> Result<Grid<C>, SetupError> {
         let too_large = SetupError::MazeTooLarge {
             rows: self.rows,
             cols: self.cols,
