@@ -69,3 +69,54 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
         !initial && self.map.is_unknown(self.goals[agent])
     }
 }
+
+/// Builds a team from a picture of its knowledge, for the tie-break tests: `#` known wall,
+/// `.` known free, `?` unknown, a digit `k` agent `k` on a known-free cell (goal: its cell).
+#[cfg(test)]
+pub(crate) fn team_from_ascii<const CELLS: usize, const AGENTS: usize>(
+    text: &str,
+    range: u8,
+) -> Team<CELLS, AGENTS> {
+    use crate::grid::Terrain;
+    let rows: Vec<&str, 64> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    let dims = Dims::new(rows.len(), rows[0].len()).unwrap();
+    let mut map = KnownMap::new(dims).unwrap();
+    let mut agents: Vec<(usize, Cell), 16> = Vec::new();
+    for (r, row) in rows.iter().enumerate() {
+        for (c, ch) in row.chars().enumerate() {
+            let cell = dims.cell(r, c).unwrap();
+            match ch {
+                '#' => {
+                    map.learn(cell, Terrain::Wall);
+                }
+                '.' => {
+                    map.learn(cell, Terrain::Free);
+                }
+                '?' => {}
+                d => {
+                    map.learn(cell, Terrain::Free);
+                    map.set_occupied(cell, true);
+                    agents
+                        .push((d.to_digit(10).unwrap() as usize, cell))
+                        .unwrap();
+                }
+            }
+        }
+    }
+    agents.sort_unstable();
+    let mut team = Team {
+        map,
+        pos: Vec::new(),
+        goals: Vec::new(),
+        range,
+    };
+    for (_, c) in agents {
+        team.pos.push(c).unwrap();
+        team.goals.push(c).unwrap();
+    }
+    team
+}

@@ -167,6 +167,9 @@ fn human(v: f64) -> String {
     }
 }
 
+/// A maze and its starts.
+type Case = (Maze, Vec<(usize, usize)>);
+
 /// How one HEDAC field type fares against `f64` on a set of scenarios.
 #[derive(Clone, Debug, Default)]
 struct FieldTally {
@@ -189,12 +192,16 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
 
     const C: usize = 1024;
     const A: usize = 16;
-    let mut sets: Vec<(String, Vec<(Maze, Vec<(usize, usize)>)>)> = Vec::new();
+    let mut sets: Vec<(String, Vec<Case>)> = Vec::new();
     let mut goldens = Vec::new();
     let mut files: Vec<_> = std::fs::read_dir(golden_dir)
         .map_err(|e| format!("{}: {e}", golden_dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("hedac-")))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("hedac-"))
+        })
         .collect();
     files.sort();
     for f in files {
@@ -206,7 +213,10 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
         let mut v = Vec::new();
         for run in 0..runs {
             let agents = [1, 2, 4, 6, 8, 10][run as usize % 6];
-            v.push(Maze::generate(15, p, agents, 0x4ed0_0000 + u64::from(run)).map_err(|e| e.to_string())?);
+            v.push(
+                Maze::generate(15, p, agents, 0x4ed0_0000 + u64::from(run))
+                    .map_err(|e| e.to_string())?,
+            );
         }
         sets.push((format!("15x15, p = {p} ({runs})"), v));
     }
@@ -223,7 +233,8 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
             let d = grid.dims();
             let cells: Vec<Cell> = starts.iter().filter_map(|&(r, c)| d.cell(r, c)).collect();
             let mut ex: Box<Explorer<C, A, Hedac<f64, C>>> = Box::new(
-                Explorer::new(&grid, &cells, Hedac::new(10.0, 100), Config::default()).map_err(|e| e.to_string())?,
+                Explorer::new(&grid, &cells, Hedac::new(10.0, 100), Config::default())
+                    .map_err(|e| e.to_string())?,
             );
             let mut h32: Box<Hedac<f32, C>> = Box::new(Hedac::new(10.0, 100));
             let mut hfx: Box<Hedac<fixed::types::I16F16, C>> = Box::new(Hedac::new(10.0, 100));
@@ -259,11 +270,13 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
                 view_range: 2,
                 round_limit: None,
             };
-            let r64 = simulate(maze, starts, &spec(FieldType::F64), record()).map_err(|e| e.to_string())?;
+            let r64 = simulate(maze, starts, &spec(FieldType::F64), record())
+                .map_err(|e| e.to_string())?;
             t64.rounds += u64::from(r64.rounds);
             t64.explored += u32::from(r64.stopped == "explored");
             for (t, field) in [(&mut t32, FieldType::F32), (&mut tfx, FieldType::Fixed)] {
-                let r = simulate(maze, starts, &spec(field), record()).map_err(|e| e.to_string())?;
+                let r =
+                    simulate(maze, starts, &spec(field), record()).map_err(|e| e.to_string())?;
                 t.rounds += u64::from(r.rounds);
                 t.identical_runs += u32::from(r.trace == r64.trace);
                 t.explored += u32::from(r.stopped == "explored");

@@ -202,7 +202,9 @@ fn main() -> ExitCode {
                 repeats,
                 runs,
             } => mazeswarm_sim::bench::report(&goldens, repeats, runs),
-            BenchCommand::HedacField { goldens, runs } => mazeswarm_sim::bench::hedac_fields(&goldens, runs),
+            BenchCommand::HedacField { goldens, runs } => {
+                mazeswarm_sim::bench::hedac_fields(&goldens, runs)
+            }
         }
         .map(|md| print!("{md}"))
         .map_err(anyhow::Error::msg),

@@ -103,3 +103,44 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuBso<CE
         goal_step(team, agent, bfs, PathRule::Snew)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::team::team_from_ascii;
+
+    fn goals(text: &str) -> [(usize, usize); 2] {
+        let mut team: Team<64, 2> = team_from_ascii(text, 2);
+        Method::<64, 2>::assign(
+            &mut CuBso::<64, 2>::new(),
+            &mut team,
+            &mut Bfs::new(),
+            false,
+        );
+        let d = team.dims();
+        [d.coords(team.goals()[0]), d.coords(team.goals()[1])]
+    }
+
+    #[test]
+    fn each_takes_the_cell_no_other_is_closer_to() {
+        assert_eq!(
+            goals("##########\n#?.0..1.?#\n##########"),
+            [(1, 1), (1, 8)]
+        );
+    }
+
+    #[test]
+    fn a_unique_minimum_is_taken_even_if_unreachable() {
+        // Agent 0 is shut in: agent 1 is closer to (1,3) and (1,7), nobody reaches (3,3),
+        // so P = 0 only there. Agent 1 has P = 0 everywhere and takes its nearest, (1,3).
+        let t = "#########\n#0#?.1.?#\n#########\n###?#####\n#########";
+        assert_eq!(goals(t), [(3, 3), (1, 3)]);
+    }
+
+    #[test]
+    fn ties_all_unreachable_keep_the_goal() {
+        // Two cells nobody reaches: agent 0 has two minima, both infinite: it keeps its cell.
+        let t = "#########\n#0#?.1.?#\n#########\n###?#?###\n#########";
+        assert_eq!(goals(t)[0], (1, 1));
+    }
+}

@@ -83,3 +83,24 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuJgr {
         goal_step(team, agent, bfs, PathRule::Lex)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::team::team_from_ascii;
+
+    fn goal(lambda: f64) -> (usize, usize) {
+        // Unknown (1,1), (1,2), (1,7) at distances 3, 2, 3; Unex (R = 2) 1, 1, 0.
+        let mut team: Team<64, 1> = team_from_ascii("##########\n#??.0..?.#\n##########", 2);
+        Method::<64, 1>::assign(&mut CuJgr::new(lambda), &mut team, &mut Bfs::new(), true);
+        team.dims().coords(team.goals()[0])
+    }
+
+    #[test]
+    fn cost_weighs_in_with_lambda() {
+        // lambda 0.8: scores 1/4pi - 0.8, 1/4pi - 0.6, -0.8: (1,2) wins.
+        assert_eq!(goal(0.8), (1, 2));
+        // lambda 0: (1,1) and (1,2) tie at 1/4pi; the first strictly greater is (1,1).
+        assert_eq!(goal(0.0), (1, 1));
+    }
+}

@@ -94,3 +94,38 @@ impl<const CELLS: usize, const AGENTS: usize, R: Rng> Method<CELLS, AGENTS> for 
         Some(cur)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::team::team_from_ascii;
+    use rand_core::SeedableRng;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    #[test]
+    fn nearest_cell_farthest_from_the_other_agents() {
+        // Agent 0 at (1,5): (1,3) and (1,7) are both 2 away; (1,7) is farther from agent 1.
+        // Agent 1 cannot pass agent 0, so only (1,3) is reachable for it.
+        let mut team: Team<64, 2> = team_from_ascii("##########\n#1.?.0.?.#\n##########", 2);
+        let mut m = CuMnm::new(Xoshiro256PlusPlus::seed_from_u64(1));
+        Method::<64, 2>::assign(&mut m, &mut team, &mut Bfs::new(), true);
+        let d = team.dims();
+        assert_eq!(d.coords(team.goals()[0]), (1, 7));
+        assert_eq!(d.coords(team.goals()[1]), (1, 3));
+    }
+
+    #[test]
+    fn random_path_ties_use_both_shortest_paths() {
+        // From (1,1) to (2,2) in an open 2x2 room there are two shortest paths.
+        let mut seen = [false; 2];
+        for seed in 0..64 {
+            let mut team: Team<64, 1> = team_from_ascii("####\n#0.#\n#.?#\n####", 2);
+            let d = team.dims();
+            team.set_goal(0, d.cell(2, 2).unwrap());
+            let mut m = CuMnm::new(Xoshiro256PlusPlus::seed_from_u64(seed));
+            let step = Method::<64, 1>::next_cell(&mut m, &team, 0, &mut Bfs::new()).unwrap();
+            seen[usize::from(d.coords(step) == (1, 2))] = true;
+        }
+        assert_eq!(seen, [true, true]);
+    }
+}

@@ -138,3 +138,56 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
         goal_step(team, agent, bfs, PathRule::Snew)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::team::team_from_ascii;
+
+    fn coords<const A: usize>(team: &Team<128, A>) -> Vec<(usize, usize), A> {
+        let d = team.dims();
+        team.goals().iter().map(|&g| d.coords(g)).collect()
+    }
+
+    #[test]
+    fn ties_go_to_the_best_normalised_score() {
+        // Agent 0 at (1,5): (1,3) and (1,7) are both 2 away. mnm over the whole team:
+        // (1,3) -> 2 + 2 = 4, (1,7) -> 2 + 6 = 8; the path Unex sums are 3 and 3.
+        // Scores 4/8 + 0.2 * 1 = 0.7 and 8/8 + 0.2 = 1.2: (1,7). Agent 1 gets the rest.
+        let mut team: Team<128, 2> = team_from_ascii("##########\n#1.?.0.?.#\n##########", 2);
+        Method::<128, 2>::assign(&mut CuNew::default(), &mut team, &mut Bfs::new(), true);
+        assert_eq!(&coords(&team)[..], &[(1, 7), (1, 3)]);
+    }
+
+    #[test]
+    fn unex_along_the_path_breaks_equal_mnm() {
+        // One agent at (1,4): (1,2) and (1,6) are 2 away with equal mnm (2). Unex (R = 2)
+        // along the SNEW paths: (1,2) 1 + (1,3) 2 + (1,4) 2 = 5; (1,6) 2 + (1,5) 2 + (1,4) 2
+        // = 6. Scores 1 + 0.2 * 5/6 and 1 + 0.2: (1,6).
+        let mut team: Team<128, 1> = team_from_ascii("###########\n#??.0.???.#\n###########", 2);
+        let mut bfs = Bfs::new();
+        Method::<128, 1>::assign(&mut CuNew::default(), &mut team, &mut bfs, true);
+        assert_eq!(&coords(&team)[..], &[(1, 6)]);
+        // With lambda 0 both score 1: the first in row-major order wins.
+        let mut team: Team<128, 1> = team_from_ascii("###########\n#.?.0.?..#\n###########", 2);
+        Method::<128, 1>::assign(&mut CuNew::new(0.0), &mut team, &mut bfs, true);
+        assert_eq!(&coords(&team)[..], &[(1, 2)]);
+    }
+
+    #[test]
+    fn kept_goals_are_reserved_only_while_unknown_cells_suffice() {
+        let text = "#########\n#?.1...?#\n#########\n#0......#\n#########";
+        // Two agents, two unknown cells: agent 0 keeps (1,1), so agent 1 must take (1,7).
+        let mut team: Team<128, 2> = team_from_ascii(text, 2);
+        team.set_goal(0, team.dims().cell(1, 1).unwrap());
+        Method::<128, 2>::assign(&mut CuNew::default(), &mut team, &mut Bfs::new(), false);
+        assert_eq!(&coords(&team)[..], &[(1, 1), (1, 7)]);
+        // Three agents, two unknown cells: no reservation, agent 1 takes the nearest (1,1);
+        // agent 2, shut in row 3 with nothing unknown, keeps its own cell.
+        let text3 = "#########\n#?.1...?#\n#########\n#0.....2#\n#########";
+        let mut team: Team<128, 3> = team_from_ascii(text3, 2);
+        team.set_goal(0, team.dims().cell(1, 1).unwrap());
+        Method::<128, 3>::assign(&mut CuNew::default(), &mut team, &mut Bfs::new(), false);
+        assert_eq!(&coords(&team)[..], &[(1, 1), (1, 1), (3, 7)]);
+    }
+}

@@ -46,3 +46,30 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for FloodFil
         goal_step(team, agent, bfs, PathRule::Nswe)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::team::team_from_ascii;
+
+    fn goals(text: &str) -> heapless::Vec<(usize, usize), 2> {
+        let mut team: Team<64, 2> = team_from_ascii(text, 2);
+        Method::<64, 2>::assign(&mut FloodFill, &mut team, &mut Bfs::new(), false);
+        let d = team.dims();
+        team.goals().iter().map(|&g| d.coords(g)).collect()
+    }
+
+    #[test]
+    fn agents_do_not_block_the_cost() {
+        // Agent 1 stands in the corridor; agent 0 still targets (1,5).
+        assert_eq!(&goals("#######\n#0.1.?#\n#######")[..], &[(1, 5), (1, 5)]);
+    }
+
+    #[test]
+    fn nothing_reachable_takes_the_first_unknown_cell() {
+        assert_eq!(
+            &goals("########\n#0#..?.#\n##?#####\n########")[..],
+            &[(1, 5)]
+        );
+    }
+}

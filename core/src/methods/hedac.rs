@@ -248,3 +248,49 @@ impl<T: FieldNum, const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS>
         (STALL_ROUNDS, StopReason::Stalled)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::team::team_from_ascii;
+
+    #[test]
+    fn zero_field_takes_the_first_legal_neighbour_s_n_e_w() {
+        // With no sweeps the field is 0 everywhere: the first legal neighbour in S, N, E, W.
+        let mut team: Team<64, 2> = team_from_ascii("#####\n#...#\n#.0.#\n#.1.#\n#####", 2);
+        let mut h: Hedac<f64, 64> = Hedac::new(10.0, 0);
+        Method::<64, 2>::begin_round(&mut h, &team);
+        let d = team.dims();
+        let step = Method::<64, 2>::next_cell(&mut h, &team, 0, &mut Bfs::new());
+        // S holds agent 1 (anti-collision), so N.
+        assert_eq!(step.map(|c| d.coords(c)), Some((1, 2)));
+        team.map.set_occupied(d.cell(3, 2).unwrap(), false);
+        let step = Method::<64, 2>::next_cell(&mut h, &team, 0, &mut Bfs::new());
+        assert_eq!(step.map(|c| d.coords(c)), Some((3, 2)));
+    }
+
+    #[test]
+    fn the_field_pulls_towards_unknown_cells() {
+        let team: Team<64, 1> = team_from_ascii("#######\n#??.0.#\n#######", 2);
+        let mut h: Hedac<f64, 64> = Hedac::new(10.0, 100);
+        Method::<64, 1>::begin_round(&mut h, &team);
+        let d = team.dims();
+        let u = |r, c| h.field()[d.cell(r, c).unwrap().index()];
+        assert!(u(1, 1) > u(1, 2) && u(1, 2) > u(1, 3) && u(1, 3) > u(1, 5));
+        let step = Method::<64, 1>::next_cell(&mut h, &team, 0, &mut Bfs::new());
+        assert_eq!(step.map(|c| d.coords(c)), Some((1, 3)));
+        // f32 and fixed point agree here.
+        let mut h32: Hedac<f32, 64> = Hedac::new(10.0, 100);
+        Method::<64, 1>::begin_round(&mut h32, &team);
+        assert_eq!(
+            Method::<64, 1>::next_cell(&mut h32, &team, 0, &mut Bfs::new()),
+            step
+        );
+        let mut hfx: Hedac<I16F16, 64> = Hedac::new(10.0, 100);
+        Method::<64, 1>::begin_round(&mut hfx, &team);
+        assert_eq!(
+            Method::<64, 1>::next_cell(&mut hfx, &team, 0, &mut Bfs::new()),
+            step
+        );
+    }
+}

@@ -65,3 +65,47 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Nf {
         goal_step(team, agent, bfs, PathRule::Lex)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::team::team_from_ascii;
+
+    fn goals(text: &str, initial: bool, set: &[(usize, (usize, usize))]) -> [(usize, usize); 2] {
+        let mut team: Team<64, 2> = team_from_ascii(text, 1);
+        let d = team.dims();
+        for &(i, (r, c)) in set {
+            team.set_goal(i, d.cell(r, c).unwrap());
+        }
+        let mut bfs = Bfs::new();
+        Method::<64, 2>::assign(&mut Nf, &mut team, &mut bfs, initial);
+        let g = team.goals();
+        [d.coords(g[0]), d.coords(*g.get(1).unwrap_or(&g[0]))]
+    }
+
+    #[test]
+    fn first_nearest_in_row_major_order() {
+        // (1,1) and (1,5) are both 2 away; row-major order takes (1,1).
+        assert_eq!(goals("#######\n#?.0.?#\n#######", true, &[])[0], (1, 1));
+    }
+
+    #[test]
+    fn keeps_an_unknown_goal_except_initially() {
+        let t = "#######\n#?.0.?#\n#######";
+        assert_eq!(goals(t, false, &[(0, (1, 5))])[0], (1, 5));
+        assert_eq!(goals(t, true, &[(0, (1, 5))])[0], (1, 1));
+        // A goal that became known is reassigned.
+        assert_eq!(goals(t, false, &[(0, (1, 4))])[0], (1, 1));
+    }
+
+    #[test]
+    fn other_agents_block_and_nowhere_means_own_cell() {
+        // Agent 1 stands between agent 0 and the only unknown cell.
+        assert_eq!(
+            goals("#######\n#0.1.?#\n#######", true, &[]),
+            [(1, 1), (1, 5)]
+        );
+        // An unknown cell behind a known wall is unreachable.
+        assert_eq!(goals("#######\n#?#0..#\n#######", true, &[])[0], (1, 3));
+    }
+}
