@@ -16,7 +16,7 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     #[test]
-    fn same_seed_same_maze_ring_walls_all_reachable(size in 3usize..=63, p in 0.0..=1.0f64, seed in any::<u64>()) {
+    fn same_seed_same_maze_ring_walls_all_reachable(size in 5usize..=63, p in 0.0..=1.0f64, seed in any::<u64>()) {
         let g = gen_maze(size, p, seed);
         let again = gen_maze(size, p, seed);
         prop_assert_eq!(g.to_string(), again.to_string());
@@ -31,6 +31,17 @@ proptest! {
             prop_assert!(dist[c.index()].is_some(), "{:?} unreachable", d.coords(c));
         }
     }
+}
+
+#[test]
+fn a_3x3_maze_has_no_free_cell_and_placement_says_so() {
+    // The lattice has one cell, which the carving never enters: the published generator
+    // makes an all-wall 3x3 grid.
+    let g = gen_maze(3, 0.0, 0);
+    assert_eq!(g.free_count(), 0);
+    let mut out: heapless::Vec<mazeswarm_core::Cell, 1> = heapless::Vec::new();
+    let r = mazeswarm_core::maze::place_agents(&g, 1, &mut Xoshiro256PlusPlus::seed_from_u64(0), &mut out);
+    assert!(matches!(r, Err(mazeswarm_core::SetupError::NotEnoughFreeCells { agents: 1, free: 0 })));
 }
 
 #[test]
