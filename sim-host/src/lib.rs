@@ -11,3 +11,7 @@ pub use scenario::{Scenario, ScenarioError};
 pub use sim::{
     FieldType, Maze, MethodSpec, Record, RunResult, SimError, replay, replay_line, simulate,
 };
+pub mod plot;
+pub mod report;
+pub mod stats;
+pub mod sweep;

@@ -37,9 +37,94 @@ enum Command {
     },
     /// Print a generated maze (one row per line), or a whole scenario with --agents.
     Maze(MazeArgs),
+    /// The paper's experiment: every method on the same generated mazes, in parallel, with
+    /// statistics, Copeland ranking, plots and a report in --out.
+    ///
+    /// The defaults are the paper's protocol (SPEC section 8): all seven methods, 15x15,
+    /// agents 1,2,4,6,8,10, p 0.85 and 0.15, 1000 runs each, view range 2, lambda 0.2
+    /// (cu_new) and 0.8 (cu_jgr). Example: mazeswarm sweep --runs 100 --out out/quick
+    Sweep(SweepArgs),
+    /// Join the outputs of `sweep --shard K/N` runs into the outputs of a single sweep.
+    Merge {
+        /// The shards' output directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Where to write the merged outputs.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+    },
+    /// Rebuild summary.csv, copeland.csv, the plots and report.md from a sweep's runs.csv.
+    Report {
+        /// A sweep's output directory (with runs.csv and sweep.json).
+        dir: PathBuf,
+    },
     /// Measurements behind BENCHMARKS.md (Markdown on stdout).
     #[command(subcommand)]
     Bench(BenchCommand),
+}
+
+#[derive(Args, Debug)]
+struct SweepArgs {
+    /// Methods, comma-separated, in the order of every table (Copeland ties go to the first).
+    #[arg(long, value_delimiter = ',', value_parser = parse_method,
+          default_value = "cu_new,nf,cu_mnm,cu_jgr,cu_bso,flood_fill,hedac")]
+    methods: Vec<MethodKind>,
+    /// Maze sides, comma-separated (5..=255; generated as 2*floor(n/2)+1).
+    #[arg(long, value_delimiter = ',', default_value = "15", value_parser = clap::value_parser!(u16).range(5..=255))]
+    sizes: Vec<u16>,
+    /// Team sizes, comma-separated (1..=64).
+    #[arg(long, value_delimiter = ',', default_value = "1,2,4,6,8,10", value_parser = clap::value_parser!(u16).range(1..=64))]
+    agents: Vec<u16>,
+    /// Obstacle probabilities, comma-separated, each in [0, 1].
+    #[arg(long, value_delimiter = ',', default_value = "0.85,0.15", value_parser = parse_prob)]
+    obstacle_probs: Vec<f64>,
+    /// Runs per (size, p, agents) group.
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    runs: u32,
+    /// Lambdas of cu_new, comma-separated: several make a lambda sweep (rounds against lambda).
+    #[arg(long, value_delimiter = ',', default_value = "0.2", value_parser = parse_lambda)]
+    lambdas: Vec<f64>,
+    /// Lambda of cu_jgr.
+    #[arg(long, default_value_t = 0.8, value_parser = parse_lambda)]
+    jgr_lambda: f64,
+    /// View range R.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..))]
+    view_range: u8,
+    /// Base seed: mazes and starts derive from it and the group, the same for every method.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output directory.
+    #[arg(long, default_value = "out/sweep")]
+    out: PathBuf,
+    /// Run only shard K of N (1-based): the runs i with i % N == K - 1. Join with `merge`.
+    #[arg(long, value_parser = parse_shard)]
+    shard: Option<(u32, u32)>,
+    /// Measure planning time (off: the timing columns are blank and outputs are
+    /// byte-identical for a seed, whatever the threads).
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    timing: String,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: Option<u16>,
+    /// The paper's table, compared with when the groups match.
+    #[arg(long, default_value = "../shared/reference/paper-15x15.csv")]
+    paper: PathBuf,
+}
+
+fn parse_shard(s: &str) -> Result<(u32, u32), String> {
+    let (k, n) = s.split_once('/').ok_or("expected K/N, such as 2/4")?;
+    let k: u32 = k
+        .trim()
+        .parse()
+        .map_err(|_| format!("{k:?} is not a number"))?;
+    let n: u32 = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("{n:?} is not a number"))?;
+    if n == 0 || k == 0 || k > n {
+        return Err(format!("shard {k}/{n}: K must be in 1..=N"));
+    }
+    Ok((k, n))
 }
 
 #[derive(Subcommand, Debug)]
@@ -196,6 +281,9 @@ fn main() -> ExitCode {
         Command::Run(a) => cmd_run(a),
         Command::Replay { files } => return cmd_replay(&files),
         Command::Maze(a) => cmd_maze(a),
+        Command::Sweep(a) => cmd_sweep(a),
+        Command::Merge { dirs, out } => cmd_merge(&dirs, &out),
+        Command::Report { dir } => cmd_report(&dir),
         Command::Bench(b) => match b {
             BenchCommand::Speed {
                 goldens,
@@ -319,5 +407,125 @@ fn cmd_maze(a: MazeArgs) -> anyhow::Result<()> {
         "starts": starts.iter().map(|&(r, c)| [r, c]).collect::<Vec<_>>(),
     });
     println!("{}", serde_json::to_string(&scenario)?);
+    Ok(())
+}
+
+fn build_pool(threads: Option<u16>) -> anyhow::Result<()> {
+    let mut b = rayon::ThreadPoolBuilder::new().stack_size(16 << 20);
+    if let Some(t) = threads {
+        b = b.num_threads(t.into());
+    }
+    b.build_global()
+        .map_err(|e| anyhow::anyhow!("cannot start the worker threads: {e}"))
+}
+
+fn cmd_sweep(a: SweepArgs) -> anyhow::Result<()> {
+    use mazeswarm_sim::sweep::{SweepConfig, Variant};
+    let mut variants = Vec::new();
+    for &m in &a.methods {
+        if variants.iter().any(|v: &Variant| v.method == m) {
+            anyhow::bail!("--methods lists {m} twice");
+        }
+        match m {
+            MethodKind::CuNew => variants.extend(a.lambdas.iter().map(|&l| Variant {
+                method: m,
+                lambda: Some(l),
+            })),
+            MethodKind::CuJgr => variants.push(Variant {
+                method: m,
+                lambda: Some(a.jgr_lambda),
+            }),
+            _ => variants.push(Variant {
+                method: m,
+                lambda: None,
+            }),
+        }
+    }
+    let cfg = SweepConfig {
+        variants,
+        sizes: a.sizes.iter().map(|&s| usize::from(s)).collect(),
+        agents: a.agents.iter().map(|&s| usize::from(s)).collect(),
+        obstacle_probs: a.obstacle_probs.clone(),
+        runs: a.runs,
+        view_range: a.view_range,
+        seed: a.seed,
+        timing: a.timing == "on",
+        shard: a.shard,
+    };
+    let smallest = cfg
+        .sizes
+        .iter()
+        .map(|&s| mazeswarm_core::maze::generated_side(s))
+        .min()
+        .unwrap_or(0);
+    if usize::from(cfg.view_range) > smallest {
+        anyhow::bail!(
+            "--view-range {} is larger than the smallest maze side {smallest}",
+            cfg.view_range
+        );
+    }
+    build_pool(a.threads)?;
+    let total = cfg.len() as u64;
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(total)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{wide_bar}] {pos}/{len} explorations, {per_sec}, ETA {eta}",
+        )
+        .map_err(|e| anyhow::anyhow!("{e}"))?,
+    );
+    let t = std::time::Instant::now();
+    let rows = mazeswarm_sim::sweep::run(&cfg, &|| bar.inc(1)).map_err(anyhow::Error::msg)?;
+    let wall = t.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let ctx = mazeswarm_sim::report::Context {
+        command: Some(command_line()),
+        wall_s: Some(wall),
+        paper: Some(a.paper.clone()),
+    };
+    mazeswarm_sim::report::write_all(&a.out, &cfg, &rows, &ctx).map_err(anyhow::Error::msg)?;
+    eprintln!(
+        "mazeswarm: {} explorations in {wall:.1} s; wrote {}",
+        rows.len(),
+        a.out.join("report.md").display()
+    );
+    Ok(())
+}
+
+fn command_line() -> String {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    format!("mazeswarm {}", args.join(" "))
+}
+
+fn cmd_merge(dirs: &[PathBuf], out: &std::path::Path) -> anyhow::Result<()> {
+    let (cfg, rows) = mazeswarm_sim::sweep::merge(dirs).map_err(anyhow::Error::msg)?;
+    let ctx = mazeswarm_sim::report::Context {
+        command: Some(command_line()),
+        wall_s: None,
+        paper: Some(PathBuf::from("../shared/reference/paper-15x15.csv")),
+    };
+    mazeswarm_sim::report::write_all(out, &cfg, &rows, &ctx).map_err(anyhow::Error::msg)?;
+    eprintln!(
+        "mazeswarm: merged {} explorations into {}",
+        rows.len(),
+        out.display()
+    );
+    Ok(())
+}
+
+fn cmd_report(dir: &std::path::Path) -> anyhow::Result<()> {
+    let cfg = mazeswarm_sim::sweep::read_config(dir).map_err(anyhow::Error::msg)?;
+    let rows =
+        mazeswarm_sim::sweep::read_runs(&dir.join("runs.csv")).map_err(anyhow::Error::msg)?;
+    let ctx = mazeswarm_sim::report::Context {
+        command: None,
+        wall_s: None,
+        paper: Some(PathBuf::from("../shared/reference/paper-15x15.csv")),
+    };
+    mazeswarm_sim::report::report(dir, &cfg, &rows, &ctx).map_err(anyhow::Error::msg)?;
+    eprintln!("mazeswarm: rebuilt the report in {}", dir.display());
     Ok(())
 }

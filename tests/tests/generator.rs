@@ -40,8 +40,16 @@ fn a_3x3_maze_has_no_free_cell_and_placement_says_so() {
     let g = gen_maze(3, 0.0, 0);
     assert_eq!(g.free_count(), 0);
     let mut out: heapless::Vec<mazeswarm_core::Cell, 1> = heapless::Vec::new();
-    let r = mazeswarm_core::maze::place_agents(&g, 1, &mut Xoshiro256PlusPlus::seed_from_u64(0), &mut out);
-    assert!(matches!(r, Err(mazeswarm_core::SetupError::NotEnoughFreeCells { agents: 1, free: 0 })));
+    let r = mazeswarm_core::maze::place_agents(
+        &g,
+        1,
+        &mut Xoshiro256PlusPlus::seed_from_u64(0),
+        &mut out,
+    );
+    assert!(matches!(
+        r,
+        Err(mazeswarm_core::SetupError::NotEnoughFreeCells { agents: 1, free: 0 })
+    ));
 }
 
 #[test]

@@ -1,0 +1,250 @@
+//! Figures of a sweep with `plotters`, each written as PNG and SVG: a metric's mean with 95%
+//! error bars against the number of agents (one line per method, one panel per obstacle
+//! probability, like the paper's figures), Copeland points as horizontal bars, and rounds
+//! against lambda for a lambda sweep.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One line of a panel: a label and `(x, mean, low, high)` points.
+pub type Line = (String, Vec<(f64, f64, f64, f64)>);
+
+/// A panel: its title and lines.
+pub type Panel = (String, Vec<Line>);
+
+const COLORS: [RGBColor; 10] = [
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(23, 190, 207),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+];
+
+fn font() -> Result<(), String> {
+    static ONCE: Once = Once::new();
+    let mut result = Ok(());
+    ONCE.call_once(|| {
+        // DejaVu Sans (sim-host/assets, Bitstream Vera licence) so PNGs need no system fonts.
+        let bytes: &'static [u8] = include_bytes!("../assets/DejaVuSans.ttf");
+        result = plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+            .map_err(|_| "cannot load the embedded font".to_owned());
+    });
+    result
+}
+
+/// Something that draws itself on any backend.
+trait Figure {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+fn both(base: &Path, size: (u32, u32), fig: &impl Figure) -> Result<(), String> {
+    font()?;
+    let png = base.with_extension("png");
+    let svg = base.with_extension("svg");
+    let tmp_png = base.with_extension("tmp.png");
+    let tmp_svg = base.with_extension("tmp.svg");
+    {
+        let root = BitMapBackend::new(&tmp_png, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        fig.draw(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    {
+        let root = SVGBackend::new(&tmp_svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        fig.draw(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    std::fs::rename(&tmp_png, &png).map_err(|e| e.to_string())?;
+    std::fs::rename(&tmp_svg, &svg).map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn bounds(panels: &[Panel]) -> (f64, f64, f64, f64) {
+    let pts = panels
+        .iter()
+        .flat_map(|p| p.1.iter().flat_map(|l| l.1.iter()));
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, _, lo, hi) in pts {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(lo);
+        y1 = y1.max(hi);
+    }
+    if x0 > x1 {
+        return (0.0, 1.0, 0.0, 1.0);
+    }
+    let pad = ((y1 - y0) * 0.05).max(1e-9);
+    let xpad = ((x1 - x0) * 0.04).max(0.5);
+    (
+        x0 - xpad,
+        x1 + xpad,
+        (y0 - pad).min(if y0 >= 0.0 { 0.0 } else { y0 - pad }),
+        y1 + pad,
+    )
+}
+
+fn draw_lines<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    panels: &[Panel],
+) -> Result<(), String> {
+    let (x0, x1, y0, y1) = bounds(panels);
+    let (top, rest) = area.split_vertically(40);
+    top.titled(title, ("sans-serif", 24))
+        .map_err(|e| e.to_string())?;
+    let areas = rest.split_evenly((1, panels.len().max(1)));
+    for ((ptitle, lines), a) in panels.iter().zip(areas) {
+        let mut chart = ChartBuilder::on(&a)
+            .caption(ptitle, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .x_label_formatter(&|x| {
+                if (x - x.round()).abs() < 1e-9 {
+                    format!("{x:.0}")
+                } else {
+                    format!("{x:.2}")
+                }
+            })
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (i, (label, pts)) in lines.iter().enumerate() {
+            let color = COLORS[i % COLORS.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    pts.iter().map(|p| (p.0, p.1)),
+                    color.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+                });
+            chart
+                .draw_series(
+                    pts.iter()
+                        .map(|p| ErrorBar::new_vertical(p.0, p.2, p.1, p.3, color.filled(), 8)),
+                )
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(
+                    pts.iter()
+                        .map(|p| Circle::new((p.0, p.1), 3, color.filled())),
+                )
+                .map_err(|e| e.to_string())?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// Lines with error bars, one panel per entry of `panels`, as `base.png` and `base.svg`.
+pub fn lines(
+    base: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    panels: &[Panel],
+) -> Result<(), String> {
+    let width = 620 * panels.len().max(1) as u32;
+    struct F<'a>(&'a str, &'a str, &'a str, &'a [Panel]);
+    impl Figure for F<'_> {
+        fn draw<DB: DrawingBackend>(&self, a: &DrawingArea<DB, Shift>) -> Result<(), String> {
+            draw_lines(a, self.0, self.1, self.2, self.3)
+        }
+    }
+    both(base, (width, 520), &F(title, x_label, y_label, panels))
+}
+
+fn draw_bars<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    charts: &[(String, Vec<(String, f64)>)],
+) -> Result<(), String> {
+    let (top, rest) = area.split_vertically(40);
+    top.titled(title, ("sans-serif", 24))
+        .map_err(|e| e.to_string())?;
+    let max = charts
+        .iter()
+        .flat_map(|c| c.1.iter().map(|b| b.1))
+        .fold(1.0f64, f64::max);
+    let cols = charts.len().clamp(1, 2);
+    let rows = charts.len().div_ceil(cols);
+    let areas = rest.split_evenly((rows, cols));
+    for ((name, bars), a) in charts.iter().zip(areas) {
+        let n = bars.len();
+        let labels: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
+        let mut chart = ChartBuilder::on(&a)
+            .caption(name, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(130)
+            .build_cartesian_2d(0.0..max * 1.08, -0.5..(n as f64 - 0.5))
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .y_labels(n)
+            .y_label_formatter(&|y| {
+                let i = y.round();
+                if (y - i).abs() < 0.01 && i >= 0.0 {
+                    labels.get(n - 1 - i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .x_desc("Copeland points")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(bars.iter().enumerate().map(|(i, (_, v))| {
+                let y = (n - 1 - i) as f64;
+                Rectangle::new(
+                    [(0.0, y - 0.35), (*v, y + 0.35)],
+                    COLORS[i % COLORS.len()].filled(),
+                )
+            }))
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// Horizontal bar charts (one per entry: a title and `(label, value)` bars).
+pub fn bars(
+    base: &Path,
+    title: &str,
+    charts: &[(String, Vec<(String, f64)>)],
+) -> Result<(), String> {
+    let rows = charts.len().div_ceil(2).max(1) as u32;
+    struct F<'a>(&'a str, &'a [(String, Vec<(String, f64)>)]);
+    impl Figure for F<'_> {
+        fn draw<DB: DrawingBackend>(&self, a: &DrawingArea<DB, Shift>) -> Result<(), String> {
+            draw_bars(a, self.0, self.1)
+        }
+    }
+    both(base, (1240, 60 + 330 * rows), &F(title, charts))
+}

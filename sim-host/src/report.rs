@@ -1,0 +1,547 @@
+//! The outputs of a sweep: `runs.csv`, `summary.csv`, `copeland.csv`, the plots and
+//! `report.md`, all rebuilt from the rows alone (so `mazeswarm report DIR` needs no re-run).
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::plot;
+use crate::stats::{self, CopelandRow, PaperRow, RANKED, SummaryRow};
+use crate::sweep::{self, Group, RunRow, SweepConfig, Variant, write_atomic};
+
+/// Extra facts for the report's setup section.
+#[derive(Clone, Debug, Default)]
+pub struct Context {
+    /// The command that produced the runs.
+    pub command: Option<String>,
+    /// Wall time of the sweep, seconds.
+    pub wall_s: Option<f64>,
+    /// The paper's table, to compare with when the groups match.
+    pub paper: Option<PathBuf>,
+}
+
+fn csv_bytes<T: serde::Serialize>(rows: &[T]) -> Result<Vec<u8>, String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(|e| e.to_string())?;
+    }
+    w.into_inner().map_err(|e| e.to_string())
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
+    move |e| format!("{}: {e}", path.display())
+}
+
+/// Writes `sweep.json` and `runs.csv`, then everything `report` writes.
+pub fn write_all(
+    dir: &Path,
+    cfg: &SweepConfig,
+    rows: &[RunRow],
+    ctx: &Context,
+) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let cfg_path = dir.join("sweep.json");
+    let json = serde_json::to_string_pretty(cfg).map_err(|e| e.to_string())?;
+    write_atomic(&cfg_path, json.as_bytes()).map_err(io(&cfg_path))?;
+    let runs = dir.join("runs.csv");
+    write_atomic(&runs, &sweep::runs_csv(rows)?).map_err(io(&runs))?;
+    report(dir, cfg, rows, ctx)
+}
+
+/// Writes `summary.csv`, `copeland.csv`, the plots and `report.md` into `dir`.
+pub fn report(dir: &Path, cfg: &SweepConfig, rows: &[RunRow], ctx: &Context) -> Result<(), String> {
+    let summary = stats::summarise(cfg, rows);
+    let copeland = stats::copeland_table(cfg, &summary);
+    let p = dir.join("summary.csv");
+    write_atomic(&p, &csv_bytes(&summary)?).map_err(io(&p))?;
+    let p = dir.join("copeland.csv");
+    write_atomic(&p, &csv_bytes(&copeland)?).map_err(io(&p))?;
+    let plots = dir.join("plots");
+    std::fs::create_dir_all(&plots).map_err(io(&plots))?;
+    let figures = draw(&plots, cfg, &summary, &copeland)?;
+    let paper = match &ctx.paper {
+        Some(p) if p.exists() => Some(stats::read_paper(p)?),
+        _ => None,
+    };
+    let md = markdown(
+        cfg,
+        rows,
+        &summary,
+        &copeland,
+        paper.as_deref(),
+        &figures,
+        ctx,
+    );
+    let p = dir.join("report.md");
+    write_atomic(&p, md.as_bytes()).map_err(io(&p))
+}
+
+fn label(cfg: &SweepConfig, v: &Variant) -> String {
+    v.label(cfg.is_lambda_sweep())
+}
+
+fn metric_title(m: &str) -> &str {
+    match m {
+        "rounds" => "Rounds",
+        "cost" => "Cost (total moves)",
+        "efficiency" => "Efficiency (cells per move)",
+        "exploration_time_s" => "Exploration time (s)",
+        "planning_s" => "Planning time (s)",
+        "map_quality" => "Map quality",
+        "coverage" => "Coverage",
+        other => other,
+    }
+}
+
+fn find<'a>(sum: &'a [SummaryRow], v: &Variant, g: &Group, metric: &str) -> Option<&'a SummaryRow> {
+    sum.iter().find(|s| {
+        s.method == v.method.name()
+            && s.lambda == v.lambda
+            && s.size == g.size
+            && s.obstacle_prob == g.p
+            && s.agents == g.agents
+            && s.metric == metric
+    })
+}
+
+/// Draws the figures; returns `(title, file stem)` of each.
+fn draw(
+    dir: &Path,
+    cfg: &SweepConfig,
+    sum: &[SummaryRow],
+    cop: &[CopelandRow],
+) -> Result<Vec<(String, String)>, String> {
+    let mut figs = Vec::new();
+    for &size in &cfg.sizes {
+        for metric in RANKED {
+            let panels: Vec<plot::Panel> = cfg
+                .obstacle_probs
+                .iter()
+                .map(|&p| {
+                    let lines = cfg
+                        .variants
+                        .iter()
+                        .map(|v| {
+                            let pts = cfg
+                                .agents
+                                .iter()
+                                .filter_map(|&a| {
+                                    find(sum, v, &Group { size, p, agents: a }, metric)
+                                        .map(|s| (a as f64, s.mean, s.ci95_low, s.ci95_high))
+                                })
+                                .collect();
+                            (label(cfg, v), pts)
+                        })
+                        .filter(|l: &plot::Line| !l.1.is_empty())
+                        .collect();
+                    (format!("p = {p}"), lines)
+                })
+                .collect();
+            if panels.iter().all(|p| p.1.is_empty()) {
+                continue;
+            }
+            let stem = format!("{metric}-{size}");
+            let title = format!(
+                "{} on {size}x{size} mazes (mean, 95% CI)",
+                metric_title(metric)
+            );
+            plot::lines(
+                &dir.join(&stem),
+                &title,
+                "agents",
+                metric_title(metric),
+                &panels,
+            )?;
+            figs.push((title, stem));
+        }
+        let charts: Vec<(String, Vec<(String, f64)>)> = RANKED
+            .iter()
+            .map(|&m| {
+                let bars = cfg
+                    .variants
+                    .iter()
+                    .filter_map(|v| {
+                        cop.iter()
+                            .find(|c| {
+                                c.metric == m
+                                    && c.method == v.method.name()
+                                    && c.lambda == v.lambda
+                                    && c.size == size
+                                    && c.obstacle_prob == "total"
+                            })
+                            .map(|c| (label(cfg, v), c.points))
+                    })
+                    .collect();
+                (metric_title(m).to_owned(), bars)
+            })
+            .filter(|c: &(String, Vec<(String, f64)>)| !c.1.is_empty())
+            .collect();
+        if !charts.is_empty() {
+            let stem = format!("copeland-{size}");
+            let title = format!("Copeland points, {size}x{size}, both densities");
+            plot::bars(&dir.join(&stem), &title, &charts)?;
+            figs.push((title, stem));
+        }
+        // A lambda sweep: rounds against lambda, one line per team size.
+        let lambda_variants: Vec<&Variant> = cfg
+            .variants
+            .iter()
+            .filter(|v| cfg.variants.iter().filter(|w| w.method == v.method).count() > 1)
+            .collect();
+        if !lambda_variants.is_empty() {
+            let method = lambda_variants[0].method;
+            let panels: Vec<plot::Panel> = cfg
+                .obstacle_probs
+                .iter()
+                .map(|&p| {
+                    let lines = cfg
+                        .agents
+                        .iter()
+                        .map(|&a| {
+                            let pts = lambda_variants
+                                .iter()
+                                .filter(|v| v.method == method)
+                                .filter_map(|v| {
+                                    let l = v.lambda?;
+                                    find(sum, v, &Group { size, p, agents: a }, "rounds")
+                                        .map(|s| (l, s.mean, s.ci95_low, s.ci95_high))
+                                })
+                                .collect();
+                            (format!("{a} agents"), pts)
+                        })
+                        .collect();
+                    (format!("p = {p}"), lines)
+                })
+                .collect();
+            let stem = format!("lambda-{method}-{size}");
+            let title = format!("{method}: rounds against lambda, {size}x{size}");
+            plot::lines(&dir.join(&stem), &title, "lambda", "rounds", &panels)?;
+            figs.push((title, stem));
+        }
+    }
+    Ok(figs)
+}
+
+fn fmt_num(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() >= 100.0 {
+        format!("{x:.1}")
+    } else if x.abs() >= 1.0 {
+        format!("{x:.2}")
+    } else if x.abs() >= 0.01 {
+        format!("{x:.3}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+fn markdown(
+    cfg: &SweepConfig,
+    rows: &[RunRow],
+    sum: &[SummaryRow],
+    cop: &[CopelandRow],
+    paper: Option<&[PaperRow]>,
+    figs: &[(String, String)],
+    ctx: &Context,
+) -> String {
+    let mut md = String::new();
+    let _ = writeln!(md, "# mazeswarm sweep\n");
+    let _ = writeln!(md, "## Setup\n");
+    if let Some(c) = &ctx.command {
+        let _ = writeln!(md, "```sh\n{c}\n```\n");
+    }
+    let names: Vec<String> = cfg.variants.iter().map(|v| label(cfg, v)).collect();
+    let _ = writeln!(md, "| | |\n|---|---|");
+    let _ = writeln!(md, "| methods | {} |", names.join(", "));
+    let lambdas: Vec<String> = cfg
+        .variants
+        .iter()
+        .filter_map(|v| v.lambda.map(|l| format!("{}: {l}", v.method)))
+        .collect();
+    let _ = writeln!(md, "| lambda | {} |", lambdas.join(", "));
+    let _ = writeln!(
+        md,
+        "| maze sizes | {} |",
+        cfg.sizes
+            .iter()
+            .map(|s| format!("{s}x{s}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        md,
+        "| obstacle probabilities | {} |",
+        cfg.obstacle_probs
+            .iter()
+            .map(f64::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        md,
+        "| agents | {} |",
+        cfg.agents
+            .iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        md,
+        "| runs per group | {} (paired: run i of a group is the same maze and starts for every method) |",
+        cfg.runs
+    );
+    let _ = writeln!(md, "| view range | {} |", cfg.view_range);
+    let _ = writeln!(md, "| seed | {} |", cfg.seed);
+    let _ = writeln!(md, "| explorations | {} |", rows.len());
+    if let Some(w) = ctx.wall_s {
+        let _ = writeln!(
+            md,
+            "| wall time | {w:.1} s on {} threads ({:.0} explorations/s) |",
+            rayon::current_num_threads(),
+            rows.len() as f64 / w.max(1e-9)
+        );
+    }
+    let explored = rows.iter().filter(|r| r.stopped == "explored").count();
+    let _ = writeln!(md, "| fully explored | {explored} of {} |\n", rows.len());
+
+    let _ = writeln!(md, "## Summary (mean ± standard error)\n");
+    for &size in &cfg.sizes {
+        for metric in RANKED {
+            if !sum.iter().any(|s| s.metric == metric && s.size == size) {
+                continue;
+            }
+            for &p in &cfg.obstacle_probs {
+                let _ = writeln!(md, "**{}, {size}x{size}, p = {p}**\n", metric_title(metric));
+                let _ = write!(md, "| method |");
+                for a in &cfg.agents {
+                    let _ = write!(md, " {a} agents |");
+                }
+                let _ = write!(md, "\n|---|");
+                for _ in &cfg.agents {
+                    let _ = write!(md, "---:|");
+                }
+                md.push('\n');
+                for v in &cfg.variants {
+                    let _ = write!(md, "| {} |", label(cfg, v));
+                    for &a in &cfg.agents {
+                        match find(sum, v, &Group { size, p, agents: a }, metric) {
+                            Some(s) => {
+                                let _ = write!(md, " {} ± {} |", fmt_num(s.mean), fmt_num(s.sem));
+                            }
+                            None => md.push_str(" |"),
+                        }
+                    }
+                    md.push('\n');
+                }
+                md.push('\n');
+            }
+        }
+    }
+
+    let _ = writeln!(md, "## Copeland ranking\n");
+    let _ = writeln!(
+        md,
+        "For one metric and one obstacle probability, each pair of methods is compared on every \
+         agent count; the one better on more agent counts gets 1 point, 0.5 each on a draw \
+         (equal means go to the method listed first). Totals add both densities.\n"
+    );
+    for &size in &cfg.sizes {
+        let _ = write!(md, "| method ({size}x{size}) |");
+        for m in RANKED {
+            let _ = write!(md, " {} |", metric_title(m));
+        }
+        let _ = write!(md, "\n|---|");
+        for _ in RANKED {
+            let _ = write!(md, "---:|");
+        }
+        md.push('\n');
+        for v in &cfg.variants {
+            let _ = write!(md, "| {} |", label(cfg, v));
+            for m in RANKED {
+                let per_p: Vec<String> = cfg
+                    .obstacle_probs
+                    .iter()
+                    .filter_map(|p| {
+                        cop.iter()
+                            .find(|c| {
+                                c.metric == m
+                                    && c.method == v.method.name()
+                                    && c.lambda == v.lambda
+                                    && c.size == size
+                                    && c.obstacle_prob == p.to_string()
+                            })
+                            .map(|c| c.points.to_string())
+                    })
+                    .collect();
+                let total = cop.iter().find(|c| {
+                    c.metric == m
+                        && c.method == v.method.name()
+                        && c.lambda == v.lambda
+                        && c.size == size
+                        && c.obstacle_prob == "total"
+                });
+                match total {
+                    Some(t) => {
+                        let _ = write!(md, " **{}** ({}) |", t.points, per_p.join(" + "));
+                    }
+                    None => md.push_str(" |"),
+                }
+            }
+            md.push('\n');
+        }
+        md.push('\n');
+    }
+
+    if !figs.is_empty() {
+        let _ = writeln!(md, "## Figures\n");
+        for (title, stem) in figs {
+            let _ = writeln!(
+                md,
+                "### {title}\n\n![{title}](plots/{stem}.png)\n\n([SVG](plots/{stem}.svg))\n"
+            );
+        }
+    }
+
+    if let Some(paper) = paper {
+        paper_section(&mut md, cfg, sum, paper);
+    }
+    paired_section(&mut md, cfg, rows);
+    md
+}
+
+fn paper_section(md: &mut String, cfg: &SweepConfig, sum: &[SummaryRow], paper: &[PaperRow]) {
+    let mut any = false;
+    let mut section = String::new();
+    let mut within = BTreeMap::<&str, (usize, usize, usize)>::new();
+    for metric in ["rounds", "cost", "efficiency"] {
+        let mut table = String::new();
+        let _ = writeln!(table, "**{}**\n", metric_title(metric));
+        let _ = writeln!(
+            table,
+            "| method | p | agents | ours | paper | difference / combined SE |\n|---|---:|---:|---:|---:|---:|"
+        );
+        let mut rows = 0;
+        for v in &cfg.variants {
+            if v.lambda != v.method.default_lambda() {
+                continue;
+            }
+            for pr in paper.iter().filter(|r| r.method == v.method.name()) {
+                let g = Group {
+                    size: 15,
+                    p: pr.obstacle_prob,
+                    agents: pr.agents,
+                };
+                let (Some(ours), Some((pm, ps))) = (find(sum, v, &g, metric), pr.metric(metric))
+                else {
+                    continue;
+                };
+                let psem = ps / (pr.runs as f64).sqrt();
+                let z = (ours.mean - pm) / (ours.sem.powi(2) + psem.powi(2)).sqrt();
+                let e = within.entry(metric).or_default();
+                e.0 += 1;
+                e.1 += usize::from(z.abs() <= 2.0);
+                e.2 += usize::from(z.abs() <= 4.0);
+                let _ = writeln!(
+                    table,
+                    "| {} | {} | {} | {} ± {} | {} ± {} | {:+.2} |",
+                    v.method,
+                    pr.obstacle_prob,
+                    pr.agents,
+                    fmt_num(ours.mean),
+                    fmt_num(ours.sem),
+                    fmt_num(pm),
+                    fmt_num(psem),
+                    z
+                );
+                rows += 1;
+            }
+        }
+        if rows > 0 {
+            any = true;
+            section.push_str(&table);
+            section.push('\n');
+        }
+    }
+    if !any {
+        return;
+    }
+    let _ = writeln!(md, "## Comparison with the paper\n");
+    let _ = writeln!(
+        md,
+        "Our mean and standard error beside the paper's (`reference/paper-15x15.csv`, 1000 runs \
+         per row, standard error = std / sqrt(1000)), and their difference in combined standard \
+         errors.\n"
+    );
+    for (metric, (n, two, four)) in &within {
+        let _ = writeln!(
+            md,
+            "- {}: {two} of {n} groups within 2 combined SE, {four} within 4.",
+            metric_title(metric)
+        );
+    }
+    md.push('\n');
+    md.push_str(&section);
+}
+
+fn paired_section(md: &mut String, cfg: &SweepConfig, rows: &[RunRow]) {
+    let Some(base) = cfg
+        .variants
+        .iter()
+        .find(|v| v.method == mazeswarm_core::MethodKind::CuNew)
+    else {
+        return;
+    };
+    // (group, run) -> cu_new's rounds.
+    let key = |r: &RunRow| (r.size, r.obstacle_prob.to_bits(), r.agents, r.run);
+    let base_rounds: BTreeMap<_, u32> = rows
+        .iter()
+        .filter(|r| r.method == base.method.name() && r.lambda == base.lambda)
+        .map(|r| (key(r), r.rounds))
+        .collect();
+    let mut lines = String::new();
+    for v in cfg.variants.iter().filter(|v| *v != base) {
+        for &p in &cfg.obstacle_probs {
+            let (mut win, mut tie, mut loss) = (0, 0, 0);
+            for r in rows.iter().filter(|r| {
+                r.method == v.method.name() && r.lambda == v.lambda && r.obstacle_prob == p
+            }) {
+                if let Some(&b) = base_rounds.get(&key(r)) {
+                    match r.rounds.cmp(&b) {
+                        std::cmp::Ordering::Less => win += 1,
+                        std::cmp::Ordering::Equal => tie += 1,
+                        std::cmp::Ordering::Greater => loss += 1,
+                    }
+                }
+            }
+            let n = win + tie + loss;
+            if n > 0 {
+                let _ = writeln!(
+                    lines,
+                    "| {} | {p} | {win} ({:.1}%) | {tie} ({:.1}%) | {loss} ({:.1}%) |",
+                    label(cfg, v),
+                    100.0 * f64::from(win) / f64::from(n),
+                    100.0 * f64::from(tie) / f64::from(n),
+                    100.0 * f64::from(loss) / f64::from(n)
+                );
+            }
+        }
+    }
+    if lines.is_empty() {
+        return;
+    }
+    let _ = writeln!(md, "## Paired comparison with {}\n", label(cfg, base));
+    let _ = writeln!(
+        md,
+        "On the same maze and starts (all agent counts together): in how many runs each method \
+         needs fewer rounds than {0} (beats it), as many, or more.\n",
+        label(cfg, base)
+    );
+    let _ = writeln!(
+        md,
+        "| method | p | beats | ties | loses |\n|---|---:|---:|---:|---:|"
+    );
+    md.push_str(&lines);
+    md.push('\n');
+}

@@ -1,0 +1,423 @@
+//! Statistics of a sweep: per-group summaries with 95% confidence intervals, Copeland
+//! ranking (SPEC section 8), the paired comparison with cu_new, and the paper's table.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::sweep::{Group, RunRow, SweepConfig, Variant};
+
+/// The metrics summarised, with whether larger is better.
+pub const METRICS: [(&str, bool); 7] = [
+    ("rounds", false),
+    ("cost", false),
+    ("efficiency", true),
+    ("exploration_time_s", false),
+    ("planning_s", false),
+    ("map_quality", true),
+    ("coverage", true),
+];
+
+/// The metrics Copeland ranks.
+pub const RANKED: [&str; 4] = ["rounds", "cost", "efficiency", "exploration_time_s"];
+
+/// A metric's value in a row (`None` for a timing not measured).
+pub fn value(r: &RunRow, metric: &str) -> Option<f64> {
+    match metric {
+        "rounds" => Some(f64::from(r.rounds)),
+        "cost" => Some(r.cost as f64),
+        "efficiency" => Some(r.efficiency),
+        "exploration_time_s" => r.exploration_time_s,
+        "planning_s" => r.planning_s,
+        "map_quality" => Some(r.map_quality),
+        "coverage" => Some(r.coverage),
+        "explored" => Some(f64::from(u8::from(r.stopped == "explored"))),
+        _ => None,
+    }
+}
+
+/// Count, mean, sample standard deviation, standard error and 95% interval.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Samples.
+    pub count: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation (n - 1).
+    pub std: f64,
+    /// Standard error of the mean.
+    pub sem: f64,
+    /// Lower end of the 95% confidence interval of the mean.
+    pub ci95_low: f64,
+    /// Upper end.
+    pub ci95_high: f64,
+}
+
+/// Student's t quantile for a 95% two-sided interval with `df` degrees of freedom: a table
+/// up to 30, then the Cornish-Fisher expansion (error below 1e-4).
+pub fn t95(df: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    match df {
+        0 => f64::NAN,
+        1..=30 => TABLE[df - 1],
+        _ => {
+            let z: f64 = 1.959_964;
+            let d = df as f64;
+            z + (z.powi(3) + z) / (4.0 * d)
+                + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * d * d)
+                + (3.0 * z.powi(7) + 19.0 * z.powi(5) + 17.0 * z.powi(3) - 15.0 * z)
+                    / (384.0 * d.powi(3))
+        }
+    }
+}
+
+impl Summary {
+    /// The summary of `xs`.
+    pub fn of(xs: &[f64]) -> Summary {
+        let n = xs.len();
+        if n == 0 {
+            return Summary::default();
+        }
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = if n > 1 {
+            xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+        } else {
+            0.0
+        };
+        let std = var.sqrt();
+        let sem = std / (n as f64).sqrt();
+        let h = if n > 1 { t95(n - 1) * sem } else { 0.0 };
+        Summary {
+            count: n,
+            mean,
+            std,
+            sem,
+            ci95_low: mean - h,
+            ci95_high: mean + h,
+        }
+    }
+}
+
+/// One row of `summary.csv`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SummaryRow {
+    /// Method.
+    pub method: String,
+    /// Lambda.
+    pub lambda: Option<f64>,
+    /// Requested side.
+    pub size: usize,
+    /// Obstacle probability.
+    pub obstacle_prob: f64,
+    /// Agents.
+    pub agents: usize,
+    /// Metric name (`explored` is the completion rate).
+    pub metric: String,
+    /// Samples.
+    pub count: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation.
+    pub std: f64,
+    /// Standard error.
+    pub sem: f64,
+    /// 95% interval, low.
+    pub ci95_low: f64,
+    /// 95% interval, high.
+    pub ci95_high: f64,
+}
+
+fn matches(r: &RunRow, v: &Variant, g: &Group) -> bool {
+    r.method == v.method.name()
+        && r.lambda == v.lambda
+        && r.size == g.size
+        && r.obstacle_prob == g.p
+        && r.agents == g.agents
+}
+
+/// Summaries of every metric for every variant and group, in the configuration's order.
+pub fn summarise(cfg: &SweepConfig, rows: &[RunRow]) -> Vec<SummaryRow> {
+    let mut out = Vec::new();
+    for g in cfg.groups() {
+        for v in &cfg.variants {
+            let sel: Vec<&RunRow> = rows.iter().filter(|r| matches(r, v, &g)).collect();
+            if sel.is_empty() {
+                continue;
+            }
+            for metric in METRICS.iter().map(|m| m.0).chain(["explored"]) {
+                let xs: Vec<f64> = sel.iter().filter_map(|r| value(r, metric)).collect();
+                if xs.is_empty() {
+                    continue;
+                }
+                let s = Summary::of(&xs);
+                out.push(SummaryRow {
+                    method: v.method.name().to_owned(),
+                    lambda: v.lambda,
+                    size: g.size,
+                    obstacle_prob: g.p,
+                    agents: g.agents,
+                    metric: metric.to_owned(),
+                    count: s.count,
+                    mean: s.mean,
+                    std: s.std,
+                    sem: s.sem,
+                    ci95_low: s.ci95_low,
+                    ci95_high: s.ci95_high,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The mean of `metric` for `v` in group `g`, from summaries.
+pub fn mean_of(sum: &[SummaryRow], v: &Variant, g: &Group, metric: &str) -> Option<f64> {
+    sum.iter()
+        .find(|s| {
+            s.method == v.method.name()
+                && s.lambda == v.lambda
+                && s.size == g.size
+                && s.obstacle_prob == g.p
+                && s.agents == g.agents
+                && s.metric == metric
+        })
+        .map(|s| s.mean)
+}
+
+/// Copeland points of `n` entries from a table of means: `means[e][k]` is entry `e`'s mean on
+/// agent count `k` (NaN if missing). For each pair, the entry better on more agent counts gets
+/// 1 point, 0.5 each on a draw; equal means go to the entry listed first.
+pub fn copeland(means: &[Vec<f64>], larger_is_better: bool) -> Vec<f64> {
+    let n = means.len();
+    let mut points = vec![0.0; n];
+    for a in 0..n {
+        for b in a + 1..n {
+            let (mut wa, mut wb) = (0, 0);
+            for (x, y) in means[a].iter().zip(&means[b]) {
+                if x.is_nan() || y.is_nan() {
+                    continue;
+                }
+                let a_better = if larger_is_better { x >= y } else { x <= y };
+                if a_better {
+                    wa += 1;
+                } else {
+                    wb += 1;
+                }
+            }
+            match wa.cmp(&wb) {
+                std::cmp::Ordering::Greater => points[a] += 1.0,
+                std::cmp::Ordering::Less => points[b] += 1.0,
+                std::cmp::Ordering::Equal => {
+                    points[a] += 0.5;
+                    points[b] += 0.5;
+                }
+            }
+        }
+    }
+    points
+}
+
+/// One row of `copeland.csv`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CopelandRow {
+    /// Metric.
+    pub metric: String,
+    /// Method.
+    pub method: String,
+    /// Lambda.
+    pub lambda: Option<f64>,
+    /// Requested side.
+    pub size: usize,
+    /// Obstacle probability, or `total`.
+    pub obstacle_prob: String,
+    /// Points.
+    pub points: f64,
+}
+
+/// Copeland points of every variant per metric, size and obstacle probability, and totals.
+pub fn copeland_table(cfg: &SweepConfig, sum: &[SummaryRow]) -> Vec<CopelandRow> {
+    let mut out = Vec::new();
+    for metric in RANKED {
+        let larger = METRICS.iter().any(|&(m, l)| m == metric && l);
+        for &size in &cfg.sizes {
+            let mut total = vec![0.0; cfg.variants.len()];
+            let mut any = false;
+            for &p in &cfg.obstacle_probs {
+                let means: Vec<Vec<f64>> = cfg
+                    .variants
+                    .iter()
+                    .map(|v| {
+                        cfg.agents
+                            .iter()
+                            .map(|&agents| {
+                                mean_of(sum, v, &Group { size, p, agents }, metric)
+                                    .unwrap_or(f64::NAN)
+                            })
+                            .collect()
+                    })
+                    .collect();
+                if means.iter().all(|m| m.iter().all(|x| x.is_nan())) {
+                    continue;
+                }
+                any = true;
+                let pts = copeland(&means, larger);
+                for (i, v) in cfg.variants.iter().enumerate() {
+                    total[i] += pts[i];
+                    out.push(CopelandRow {
+                        metric: metric.to_owned(),
+                        method: v.method.name().to_owned(),
+                        lambda: v.lambda,
+                        size,
+                        obstacle_prob: p.to_string(),
+                        points: pts[i],
+                    });
+                }
+            }
+            if any {
+                for (i, v) in cfg.variants.iter().enumerate() {
+                    out.push(CopelandRow {
+                        metric: metric.to_owned(),
+                        method: v.method.name().to_owned(),
+                        lambda: v.lambda,
+                        size,
+                        obstacle_prob: "total".to_owned(),
+                        points: total[i],
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// One row of the paper's `paper-15x15.csv`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct PaperRow {
+    /// Method.
+    pub method: String,
+    /// Agents.
+    pub agents: usize,
+    /// Obstacle probability.
+    pub obstacle_prob: f64,
+    /// Runs.
+    pub runs: usize,
+    /// Mean rounds.
+    pub rounds_mean: f64,
+    /// Std of rounds.
+    pub rounds_std: f64,
+    /// Mean cost.
+    pub cost_mean: f64,
+    /// Std of cost.
+    pub cost_std: f64,
+    /// Mean efficiency.
+    pub efficiency_mean: f64,
+    /// Std of efficiency.
+    pub efficiency_std: f64,
+    /// Mean time of one round, seconds.
+    pub round_time_mean_s: f64,
+    /// Mean time of one agent step, seconds.
+    pub agent_step_time_mean_s: f64,
+    /// Mean exploration time, seconds.
+    pub experiment_time_mean_s: f64,
+}
+
+/// Reads the paper's table.
+pub fn read_paper(path: &Path) -> Result<Vec<PaperRow>, String> {
+    let mut rd = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    rd.deserialize()
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+impl PaperRow {
+    /// The paper's mean and standard deviation of a metric.
+    pub fn metric(&self, m: &str) -> Option<(f64, f64)> {
+        match m {
+            "rounds" => Some((self.rounds_mean, self.rounds_std)),
+            "cost" => Some((self.cost_mean, self.cost_std)),
+            "efficiency" => Some((self.efficiency_mean, self.efficiency_std)),
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mazeswarm_core::MethodKind;
+
+    #[test]
+    fn summary_and_interval() {
+        let s = Summary::of(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(s.mean, 2.5);
+        assert!((s.std - 1.290_994).abs() < 1e-6);
+        assert!((t95(3) - 3.182).abs() < 0.01, "{}", t95(3));
+        assert!((t95(30) - 2.042).abs() < 0.002);
+        assert!((t95(31) - 2.040).abs() < 0.001, "{}", t95(31));
+        assert!((t95(999) - 1.962).abs() < 0.001);
+        assert!((s.ci95_high - s.mean - 3.182 * s.sem).abs() < 0.02);
+    }
+
+    #[test]
+    fn copeland_pairs_and_ties() {
+        // Three entries, two agent counts, smaller is better.
+        let means = vec![vec![1.0, 5.0], vec![2.0, 4.0], vec![3.0, 3.0]];
+        // 0 vs 1: one each -> 0.5 each; 0 vs 2: one each -> 0.5; 1 vs 2: 1 wins first, 2 second.
+        assert_eq!(copeland(&means, false), vec![1.0, 1.0, 1.0]);
+        // Equal means go to the entry listed first.
+        assert_eq!(copeland(&[vec![1.0], vec![1.0]], false), vec![1.0, 0.0]);
+        assert_eq!(copeland(&[vec![1.0], vec![2.0]], true), vec![0.0, 1.0]);
+    }
+
+    /// SPEC section 8: on the paper's averages cu_new ranks first on rounds, cost and
+    /// efficiency (12 of 12) and on exploration time (11.5, nf 10.5).
+    #[test]
+    fn the_papers_own_ranking() {
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/paper-15x15.csv");
+        let paper = read_paper(&path).unwrap();
+        let cfg = SweepConfig::paper();
+        let mut sum = Vec::new();
+        for r in &paper {
+            let kind: MethodKind = r.method.parse().unwrap();
+            for (metric, mean) in [
+                ("rounds", r.rounds_mean),
+                ("cost", r.cost_mean),
+                ("efficiency", r.efficiency_mean),
+                ("exploration_time_s", r.experiment_time_mean_s),
+            ] {
+                sum.push(SummaryRow {
+                    method: r.method.clone(),
+                    lambda: kind.default_lambda(),
+                    size: 15,
+                    obstacle_prob: r.obstacle_prob,
+                    agents: r.agents,
+                    metric: metric.to_owned(),
+                    count: r.runs,
+                    mean,
+                    std: 0.0,
+                    sem: 0.0,
+                    ci95_low: mean,
+                    ci95_high: mean,
+                });
+            }
+        }
+        let table = copeland_table(&cfg, &sum);
+        let total = |metric: &str, method: &str| {
+            table
+                .iter()
+                .find(|r| r.metric == metric && r.method == method && r.obstacle_prob == "total")
+                .unwrap()
+                .points
+        };
+        for m in ["rounds", "cost", "efficiency"] {
+            assert_eq!(total(m, "cu_new"), 12.0, "{m}");
+        }
+        assert_eq!(total("exploration_time_s", "cu_new"), 11.5);
+        assert_eq!(total("exploration_time_s", "nf"), 10.5);
+    }
+}

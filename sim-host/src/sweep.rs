@@ -1,0 +1,437 @@
+//! `mazeswarm sweep`: the paper's experiment (SPEC section 8) as a paired, parallel sweep.
+//!
+//! Run `i` of a (size, p, agents) group uses the same maze and starts for every method,
+//! derived from the seed and the group alone, so methods are compared on identical scenarios
+//! and results do not depend on the number of threads. `--shard K/N` runs the runs with
+//! `i % N == K - 1`; `merge` joins shards into the outputs a single run writes.
+
+use std::path::{Path, PathBuf};
+
+use mazeswarm_core::MethodKind;
+use mazeswarm_core::methods::Params;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::sim::{FieldType, Maze, MethodSpec, Record, simulate};
+
+/// A method with its lambda: one line of every table and plot.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Variant {
+    /// The method.
+    #[serde(with = "method_name")]
+    pub method: MethodKind,
+    /// Its lambda, for methods that have one.
+    pub lambda: Option<f64>,
+}
+
+impl Variant {
+    /// `cu_new` or `cu_new(λ=0.5)` when a lambda sweep shows several.
+    pub fn label(&self, show_lambda: bool) -> String {
+        match self.lambda {
+            Some(l) if show_lambda => format!("{}(λ={l})", self.method),
+            _ => self.method.name().to_owned(),
+        }
+    }
+}
+
+mod method_name {
+    use mazeswarm_core::MethodKind;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(m: &MethodKind, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(m.name())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<MethodKind, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+/// The sweep's settings, saved as `sweep.json` beside its outputs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepConfig {
+    /// Methods with their lambdas, in the order of every table (Copeland ties go to the first).
+    pub variants: Vec<Variant>,
+    /// Requested maze sides.
+    pub sizes: Vec<usize>,
+    /// Team sizes.
+    pub agents: Vec<usize>,
+    /// Obstacle probabilities.
+    pub obstacle_probs: Vec<f64>,
+    /// Runs per group.
+    pub runs: u32,
+    /// View range.
+    pub view_range: u8,
+    /// Base seed.
+    pub seed: u64,
+    /// Whether planning times are measured (off: blank, for byte-identical outputs).
+    pub timing: bool,
+    /// `(k, n)`: this output holds shard k of n (1-based), if sharded.
+    pub shard: Option<(u32, u32)>,
+}
+
+impl SweepConfig {
+    /// The paper's protocol: all seven methods, 15x15, agents 1..10, p 0.85 and 0.15, 1000
+    /// runs, view range 2, lambda 0.2 (cu_new) and 0.8 (cu_jgr).
+    pub fn paper() -> SweepConfig {
+        SweepConfig {
+            variants: MethodKind::ALL
+                .into_iter()
+                .map(|m| Variant {
+                    method: m,
+                    lambda: m.default_lambda(),
+                })
+                .collect(),
+            sizes: vec![15],
+            agents: vec![1, 2, 4, 6, 8, 10],
+            obstacle_probs: vec![0.85, 0.15],
+            runs: 1000,
+            view_range: 2,
+            seed: 1,
+            timing: true,
+            shard: None,
+        }
+    }
+
+    /// True when several variants share a method (a lambda sweep).
+    pub fn is_lambda_sweep(&self) -> bool {
+        self.variants.iter().any(|v| {
+            self.variants
+                .iter()
+                .filter(|w| w.method == v.method)
+                .count()
+                > 1
+        })
+    }
+
+    /// The groups, in order.
+    pub fn groups(&self) -> Vec<Group> {
+        let mut g = Vec::new();
+        for &size in &self.sizes {
+            for &p in &self.obstacle_probs {
+                for &agents in &self.agents {
+                    g.push(Group { size, p, agents });
+                }
+            }
+        }
+        g
+    }
+
+    /// The runs this configuration (or shard) holds.
+    pub fn run_indices(&self) -> Vec<u32> {
+        match self.shard {
+            Some((k, n)) => (0..self.runs).filter(|i| i % n == k - 1).collect(),
+            None => (0..self.runs).collect(),
+        }
+    }
+
+    /// Number of explorations.
+    pub fn len(&self) -> usize {
+        self.groups().len() * self.variants.len() * self.run_indices().len()
+    }
+
+    /// True if there is nothing to run.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// A (size, p, agents) group.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Group {
+    /// Requested side.
+    pub size: usize,
+    /// Obstacle probability.
+    pub p: f64,
+    /// Agents.
+    pub agents: usize,
+}
+
+/// SplitMix64's finaliser: a well-mixed 64-bit function of its input.
+pub const fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The seed of run `run` of `group`: the same for every method.
+pub fn maze_seed(seed: u64, group: &Group, run: u32) -> u64 {
+    let mut h = mix(seed);
+    for v in [
+        group.size as u64,
+        group.p.to_bits(),
+        group.agents as u64,
+        u64::from(run),
+    ] {
+        h = mix(h ^ v);
+    }
+    h
+}
+
+/// One row of `runs.csv`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunRow {
+    /// Method name.
+    pub method: String,
+    /// Lambda (blank for methods without one).
+    pub lambda: Option<f64>,
+    /// Requested side.
+    pub size: usize,
+    /// Obstacle probability.
+    pub obstacle_prob: f64,
+    /// Agents.
+    pub agents: usize,
+    /// Run index within the group.
+    pub run: u32,
+    /// Seed of the maze and starts.
+    pub maze_seed: u64,
+    /// Rounds.
+    pub rounds: u32,
+    /// Total moves.
+    pub cost: u64,
+    /// Known interior cells / cost.
+    pub efficiency: f64,
+    /// Known interior cells matching the truth / interior cells.
+    pub map_quality: f64,
+    /// Known interior / interior cells.
+    pub coverage: f64,
+    /// Stop reason.
+    pub stopped: String,
+    /// Measured planning time of the whole run (blank with `--timing off`).
+    pub planning_s: Option<f64>,
+    /// Exploration time as the paper computes it (blank with `--timing off`).
+    pub exploration_time_s: Option<f64>,
+}
+
+/// One run's scenario: its group, run index, seed, maze and starts.
+type Scenario = (Group, u32, u64, Maze, Vec<(usize, usize)>);
+
+/// What went wrong in a sweep.
+pub type SweepError = String;
+
+/// Runs the sweep; `progress` is called after every exploration.
+pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow>, SweepError> {
+    let groups = cfg.groups();
+    let runs = cfg.run_indices();
+    // Mazes first (one per group and run), checked before any exploration.
+    let mut tasks = Vec::new();
+    for g in &groups {
+        for &r in &runs {
+            tasks.push((*g, r));
+        }
+    }
+    let scenarios: Vec<Scenario> = tasks
+        .par_iter()
+        .map(|&(g, r)| {
+            let s = maze_seed(cfg.seed, &g, r);
+            Maze::generate(g.size, g.p, g.agents, s)
+                .map(|(m, st)| (g, r, s, m, st))
+                .map_err(|e| format!("size {} p {} agents {}: {e}", g.size, g.p, g.agents))
+        })
+        .collect::<Result<_, _>>()?;
+    let jobs: Vec<(usize, usize)> = (0..scenarios.len())
+        .flat_map(|i| (0..cfg.variants.len()).map(move |v| (i, v)))
+        .collect();
+    let mut rows: Vec<(usize, usize, RunRow)> = jobs
+        .par_iter()
+        .map(|&(i, v)| {
+            let (g, r, seed, maze, starts) = &scenarios[i];
+            let var = cfg.variants[v];
+            let spec = MethodSpec {
+                kind: var.method,
+                params: Params {
+                    lambda: var.lambda,
+                    seed: *seed,
+                    ..Params::default()
+                },
+                field: FieldType::F64,
+                view_range: cfg.view_range,
+                round_limit: None,
+            };
+            let res =
+                simulate(maze, starts, &spec, Record::default()).map_err(|e| e.to_string())?;
+            progress();
+            Ok((
+                i,
+                v,
+                RunRow {
+                    method: var.method.name().to_owned(),
+                    lambda: var.lambda,
+                    size: g.size,
+                    obstacle_prob: g.p,
+                    agents: g.agents,
+                    run: *r,
+                    maze_seed: *seed,
+                    rounds: res.rounds,
+                    cost: res.cost,
+                    efficiency: res.efficiency,
+                    map_quality: res.map_quality,
+                    coverage: res.coverage,
+                    stopped: res.stopped.to_owned(),
+                    planning_s: cfg.timing.then_some(res.planning_s),
+                    exploration_time_s: cfg.timing.then_some(res.exploration_time_s),
+                },
+            ))
+        })
+        .collect::<Result<_, SweepError>>()?;
+    // Group by group, then variant, then run: the order of the tables.
+    let n_runs = runs.len();
+    rows.sort_by_key(|&(i, v, _)| (i / n_runs, v, i % n_runs));
+    Ok(rows.into_iter().map(|(_, _, r)| r).collect())
+}
+
+/// Sorts rows into the canonical order of `cfg` (group, variant, run).
+pub fn sort_rows(cfg: &SweepConfig, rows: &mut [RunRow]) {
+    let groups = cfg.groups();
+    let key = |r: &RunRow| {
+        let g = groups
+            .iter()
+            .position(|g| g.size == r.size && g.p == r.obstacle_prob && g.agents == r.agents)
+            .unwrap_or(usize::MAX);
+        let v = cfg
+            .variants
+            .iter()
+            .position(|v| v.method.name() == r.method && v.lambda == r.lambda)
+            .unwrap_or(usize::MAX);
+        (g, v, r.run)
+    };
+    rows.sort_by_key(key);
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename, so a
+/// partial file never replaces a good one.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = path.with_extension(format!(
+        "{}.tmp-{}",
+        path.extension().and_then(|e| e.to_str()).unwrap_or(""),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path).inspect_err(|_| {
+        let _ = std::fs::remove_file(&tmp);
+    })
+}
+
+/// `runs.csv` as bytes.
+pub fn runs_csv(rows: &[RunRow]) -> Result<Vec<u8>, SweepError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(|e| e.to_string())?;
+    }
+    w.into_inner().map_err(|e| e.to_string())
+}
+
+/// Reads a `runs.csv`.
+pub fn read_runs(path: &Path) -> Result<Vec<RunRow>, SweepError> {
+    let mut rd = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    rd.deserialize()
+        .enumerate()
+        .map(|(i, r)| r.map_err(|e| format!("{}: row {}: {e}", path.display(), i + 2)))
+        .collect()
+}
+
+/// Reads `sweep.json` from a sweep's output directory.
+pub fn read_config(dir: &Path) -> Result<SweepConfig, SweepError> {
+    let p = dir.join("sweep.json");
+    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// Joins the shards in `dirs`: the same configuration apart from the shard, disjoint runs,
+/// together complete. Returns the merged configuration and rows in canonical order.
+pub fn merge(dirs: &[PathBuf]) -> Result<(SweepConfig, Vec<RunRow>), SweepError> {
+    let mut cfg: Option<SweepConfig> = None;
+    let mut rows = Vec::new();
+    let mut shards = Vec::new();
+    for d in dirs {
+        let c = read_config(d)?;
+        let unsharded = SweepConfig {
+            shard: None,
+            ..c.clone()
+        };
+        match &cfg {
+            None => cfg = Some(unsharded),
+            Some(first) if *first != unsharded => {
+                return Err(format!(
+                    "{}: its sweep settings differ from {}'s",
+                    d.display(),
+                    dirs[0].display()
+                ));
+            }
+            Some(_) => {}
+        }
+        shards.push(c.shard);
+        rows.extend(read_runs(&d.join("runs.csv"))?);
+    }
+    let cfg = cfg.ok_or("no directories to merge")?;
+    let mut seen = std::collections::HashSet::new();
+    for r in &rows {
+        let key = (
+            r.method.clone(),
+            r.lambda.map(f64::to_bits),
+            r.size,
+            r.obstacle_prob.to_bits(),
+            r.agents,
+            r.run,
+        );
+        if !seen.insert(key) {
+            return Err(format!(
+                "run {} of {} (size {}, p {}, {} agents) is in more than one shard",
+                r.run, r.method, r.size, r.obstacle_prob, r.agents
+            ));
+        }
+    }
+    if rows.len() != cfg.len() {
+        return Err(format!(
+            "the shards hold {} runs of the {} the sweep has (shards given: {})",
+            rows.len(),
+            cfg.len(),
+            shards
+                .iter()
+                .map(|s| s.map_or("whole".to_owned(), |(k, n)| format!("{k}/{n}")))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    sort_rows(&cfg, &mut rows);
+    Ok((cfg, rows))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_depend_on_group_and_run_only() {
+        let g = Group {
+            size: 15,
+            p: 0.85,
+            agents: 4,
+        };
+        assert_eq!(maze_seed(1, &g, 3), maze_seed(1, &g, 3));
+        assert_ne!(maze_seed(1, &g, 3), maze_seed(1, &g, 4));
+        assert_ne!(maze_seed(1, &g, 3), maze_seed(2, &g, 3));
+        assert_ne!(
+            maze_seed(1, &g, 3),
+            maze_seed(1, &Group { agents: 6, ..g }, 3)
+        );
+    }
+
+    #[test]
+    fn shards_partition_the_runs() {
+        let mut cfg = SweepConfig::paper();
+        cfg.runs = 10;
+        let all: Vec<u32> = (1..=3)
+            .flat_map(|k| {
+                let mut c = cfg.clone();
+                c.shard = Some((k, 3));
+                c.run_indices()
+            })
+            .collect();
+        let mut sorted = all.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..10).collect::<Vec<_>>());
+    }
+}

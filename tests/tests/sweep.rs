@@ -1,0 +1,226 @@
+//! The sweep: agreement with the paper's table, paired design, shards and merge, determinism
+//! across thread counts, and the outputs a researcher reads.
+
+use std::path::{Path, PathBuf};
+
+use mazeswarm_core::MethodKind;
+use mazeswarm_sim::report::{self, Context};
+use mazeswarm_sim::stats::{self, Summary};
+use mazeswarm_sim::sweep::{self, RunRow, SweepConfig, Variant};
+use mazeswarm_tests::shared_dir;
+
+fn cfg(methods: &[MethodKind], agents: &[usize], runs: u32) -> SweepConfig {
+    SweepConfig {
+        variants: methods
+            .iter()
+            .map(|&m| Variant {
+                method: m,
+                lambda: m.default_lambda(),
+            })
+            .collect(),
+        agents: agents.to_vec(),
+        runs,
+        timing: false,
+        ..SweepConfig::paper()
+    }
+}
+
+fn run_with_threads(c: &SweepConfig, threads: usize) -> Vec<RunRow> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| sweep::run(c, &|| {}).unwrap())
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mazeswarm-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// cu_new's and nf's mean rounds at 4 agents lie within four combined standard errors of the
+/// paper's, on both densities.
+#[test]
+fn cu_new_and_nf_agree_with_the_paper_at_4_agents() {
+    let c = cfg(&[MethodKind::CuNew, MethodKind::Nf], &[4], 150);
+    let rows = run_with_threads(&c, 2);
+    assert_eq!(rows.len(), 2 * 2 * 150);
+    let paper = stats::read_paper(&shared_dir().join("reference/paper-15x15.csv")).unwrap();
+    for method in ["cu_new", "nf"] {
+        for p in [0.85, 0.15] {
+            let xs: Vec<f64> = rows
+                .iter()
+                .filter(|r| r.method == method && r.obstacle_prob == p)
+                .map(|r| f64::from(r.rounds))
+                .collect();
+            let ours = Summary::of(&xs);
+            let pr = paper
+                .iter()
+                .find(|r| r.method == method && r.agents == 4 && r.obstacle_prob == p)
+                .unwrap();
+            let psem = pr.rounds_std / (pr.runs as f64).sqrt();
+            let z = (ours.mean - pr.rounds_mean) / (ours.sem.powi(2) + psem.powi(2)).sqrt();
+            assert!(
+                z.abs() <= 4.0,
+                "{method} p={p}: ours {} paper {} (z = {z:.2})",
+                ours.mean,
+                pr.rounds_mean
+            );
+        }
+    }
+}
+
+#[test]
+fn methods_share_mazes_and_starts_run_by_run() {
+    let c = cfg(&[MethodKind::CuNew, MethodKind::Hedac], &[2], 5);
+    let rows = run_with_threads(&c, 2);
+    for r in rows.iter().filter(|r| r.method == "cu_new") {
+        let twin = rows
+            .iter()
+            .find(|h| h.method == "hedac" && h.run == r.run && h.obstacle_prob == r.obstacle_prob)
+            .unwrap();
+        assert_eq!(twin.maze_seed, r.maze_seed);
+    }
+    let seeds: std::collections::HashSet<u64> = rows.iter().map(|r| r.maze_seed).collect();
+    assert_eq!(seeds.len(), 2 * 5, "a new maze every run and group");
+}
+
+/// The same seed gives byte-identical runs.csv whatever the number of threads.
+#[test]
+fn runs_csv_is_byte_identical_across_thread_counts() {
+    let c = cfg(&MethodKind::ALL, &[1, 4], 6);
+    let one = sweep::runs_csv(&run_with_threads(&c, 1)).unwrap();
+    let two = sweep::runs_csv(&run_with_threads(&c, 2)).unwrap();
+    let four = sweep::runs_csv(&run_with_threads(&c, 4)).unwrap();
+    assert_eq!(one, two);
+    assert_eq!(one, four);
+}
+
+fn write(dir: &Path, c: &SweepConfig, rows: &[RunRow]) {
+    report::write_all(dir, c, rows, &Context::default()).unwrap();
+}
+
+#[test]
+fn shards_merge_into_the_single_run_outputs() {
+    let c = cfg(
+        &[MethodKind::CuNew, MethodKind::Nf, MethodKind::CuBso],
+        &[1, 2],
+        7,
+    );
+    let whole = tmpdir("whole");
+    write(&whole, &c, &run_with_threads(&c, 2));
+    let mut dirs = Vec::new();
+    for k in 1..=3 {
+        let sc = SweepConfig {
+            shard: Some((k, 3)),
+            ..c.clone()
+        };
+        let d = tmpdir(&format!("shard{k}"));
+        write(&d, &sc, &run_with_threads(&sc, 2));
+        dirs.push(d);
+    }
+    let (merged_cfg, merged) = sweep::merge(&dirs).unwrap();
+    assert_eq!(merged_cfg, c);
+    let out = tmpdir("merged");
+    write(&out, &merged_cfg, &merged);
+    for f in ["runs.csv", "summary.csv", "copeland.csv", "report.md"] {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(out.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+    // A missing shard or a shard given twice is an error naming the problem.
+    let e = sweep::merge(&dirs[..2]).unwrap_err();
+    assert!(e.contains("runs of the"), "{e}");
+    let e = sweep::merge(&[
+        dirs[0].clone(),
+        dirs[0].clone(),
+        dirs[1].clone(),
+        dirs[2].clone(),
+    ])
+    .unwrap_err();
+    assert!(e.contains("more than one shard"), "{e}");
+}
+
+#[test]
+fn the_report_has_every_output_and_can_be_rebuilt() {
+    let c = SweepConfig {
+        variants: vec![
+            Variant {
+                method: MethodKind::CuNew,
+                lambda: Some(0.0),
+            },
+            Variant {
+                method: MethodKind::CuNew,
+                lambda: Some(0.5),
+            },
+            Variant {
+                method: MethodKind::Nf,
+                lambda: None,
+            },
+        ],
+        ..cfg(&[], &[1, 4], 4)
+    };
+    assert!(c.is_lambda_sweep());
+    let d = tmpdir("report");
+    let rows = run_with_threads(&c, 2);
+    report::write_all(
+        &d,
+        &c,
+        &rows,
+        &Context {
+            paper: Some(shared_dir().join("reference/paper-15x15.csv")),
+            ..Context::default()
+        },
+    )
+    .unwrap();
+    for f in [
+        "runs.csv",
+        "summary.csv",
+        "copeland.csv",
+        "report.md",
+        "sweep.json",
+    ] {
+        assert!(d.join(f).is_file(), "{f} missing");
+    }
+    for stem in [
+        "rounds-15",
+        "cost-15",
+        "efficiency-15",
+        "copeland-15",
+        "lambda-cu_new-15",
+    ] {
+        for ext in ["png", "svg"] {
+            let p = d.join("plots").join(format!("{stem}.{ext}"));
+            assert!(
+                std::fs::metadata(&p)
+                    .map(|m| m.len() > 1000)
+                    .unwrap_or(false),
+                "{} missing",
+                p.display()
+            );
+        }
+    }
+    let md = std::fs::read_to_string(d.join("report.md")).unwrap();
+    for section in [
+        "## Setup",
+        "## Summary",
+        "## Copeland ranking",
+        "## Figures",
+        "## Paired comparison",
+    ] {
+        assert!(md.contains(section), "{section} missing");
+    }
+    assert!(md.contains("cu_new(λ=0.5)"));
+    // `mazeswarm report` rebuilds the same files from runs.csv and sweep.json alone.
+    let summary = std::fs::read(d.join("summary.csv")).unwrap();
+    std::fs::remove_file(d.join("summary.csv")).unwrap();
+    let cfg2 = sweep::read_config(&d).unwrap();
+    let rows2 = sweep::read_runs(&d.join("runs.csv")).unwrap();
+    assert_eq!(rows2, rows);
+    report::report(&d, &cfg2, &rows2, &Context::default()).unwrap();
+    assert_eq!(std::fs::read(d.join("summary.csv")).unwrap(), summary);
+}
