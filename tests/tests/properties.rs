@@ -20,7 +20,8 @@ fn world(size: usize, p: f64, agents: usize, seed: u64) -> (Grid<C>, heapless::V
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let g: Grid<C> = maze::generate(size, size, p, &mut rng).unwrap();
     let mut starts = heapless::Vec::new();
-    maze::place_agents(&g, agents, &mut rng, &mut starts).unwrap();
+    // Small dense mazes may have fewer free cells than agents.
+    maze::place_agents(&g, agents.min(g.free_count()), &mut rng, &mut starts).unwrap();
     (g, starts)
 }
 
@@ -63,7 +64,7 @@ fn arb_world() -> impl Strategy<Value = (usize, f64, usize, u64)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
 
     /// The planner's distances equal a plain breadth-first search, with and without agents
     /// blocking, on maps with random knowledge and random occupied cells.

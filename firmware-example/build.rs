@@ -1,0 +1,13 @@
+//! Puts `memory.x` where the linker finds it, and rebuilds when it changes.
+
+use std::path::PathBuf;
+
+fn main() {
+    let out = PathBuf::from(std::env::var_os("OUT_DIR").unwrap_or_default());
+    if std::fs::copy("memory.x", out.join("memory.x")).is_err() {
+        println!("cargo::warning=cannot copy memory.x into OUT_DIR");
+    }
+    println!("cargo::rustc-link-search={}", out.display());
+    println!("cargo::rerun-if-changed=memory.x");
+    println!("cargo::rerun-if-changed=build.rs");
+}
