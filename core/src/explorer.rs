@@ -139,18 +139,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         method: M,
         config: Config,
     ) -> Result<Self, SetupError> {
-        let dims = grid.dims();
-        if let Some(c) = grid.open_ring_cell() {
-            let (row, col) = dims.coords(c);
-            return Err(SetupError::OpenBorder { row, col });
-        }
-        for (agent, &c) in starts.iter().enumerate() {
-            if c.index() < dims.len() && !grid.is_free(c) {
-                let (row, col) = dims.coords(c);
-                return Err(SetupError::StartOnWall { agent, row, col });
-            }
-        }
-        Self::blind(dims, starts, method, config)
+        let mut ex = Self::idle(method);
+        ex.reset(grid, starts, config)?;
+        Ok(ex)
     }
 
     /// An explorer for a maze known only by its dimensions, as on a robot: the starts must be
@@ -161,70 +152,135 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         method: M,
         config: Config,
     ) -> Result<Self, SetupError> {
+        let mut ex = Self::idle(method);
+        ex.reset_blind(dims, starts, config)?;
+        Ok(ex)
+    }
+
+    /// An explorer with no maze yet: [`reset`](Self::reset) it before stepping (stepping an
+    /// idle explorer finishes at once). `const`, so the whole planner can be a `static` or be
+    /// built in place on a small stack.
+    pub const fn idle(method: M) -> Self {
         let () = Self::CAPACITY_OK;
-        let (rows, cols) = (dims.rows(), dims.cols());
-        if rows < 3 || cols < 3 {
-            return Err(SetupError::MazeTooSmall { rows, cols });
-        }
-        let map = KnownMap::new(dims).ok_or(SetupError::MazeTooLarge {
-            rows,
-            cols,
-            capacity: CELLS,
-        })?;
-        if starts.is_empty() {
-            return Err(SetupError::NoAgents);
-        }
-        if starts.len() > AGENTS {
-            return Err(SetupError::TooManyAgents {
-                agents: starts.len(),
-                capacity: AGENTS,
-            });
-        }
-        let r = config.view_range;
-        if r == 0 || usize::from(r) > rows.max(cols) {
-            return Err(SetupError::ViewRange {
-                range: r,
-                max: rows.max(cols),
-            });
-        }
-        let mut team = Team {
-            map,
-            pos: Vec::new(),
-            goals: Vec::new(),
-            range: r,
-        };
-        for (agent, &c) in starts.iter().enumerate() {
-            if c.index() >= dims.len() {
-                return Err(SetupError::StartOutside { agent });
-            }
-            if dims.is_ring(c) {
-                let (row, col) = dims.coords(c);
-                return Err(SetupError::StartOnWall { agent, row, col });
-            }
-            if let Some(other) = team.pos.iter().position(|&p| p == c) {
-                return Err(SetupError::SharedStart { agent, other });
-            }
-            // Capacity was checked above.
-            let _ = team.pos.push(c);
-            let _ = team.goals.push(c);
-            team.map.set_occupied(c, true);
-        }
-        Ok(Explorer {
-            team,
+        Explorer {
+            team: Team {
+                map: KnownMap::empty(),
+                pos: Vec::new(),
+                goals: Vec::new(),
+                range: DEFAULT_VIEW_RANGE,
+            },
             method,
             bfs: Bfs::new(),
             rounds: 0,
-            round_limit: config
-                .round_limit
-                .unwrap_or(Config::default_round_limit(dims)),
+            round_limit: 0,
             cost: 0,
             next_agent: 0,
             in_round: false,
             moved_in_round: 0,
             idle_rounds: 0,
             begun: false,
-            stop: None,
-        })
+            stop: Some(StopReason::RoundLimit),
+        }
+    }
+
+    /// Starts a new exploration of `grid` in place, keeping the method (and its memory).
+    /// Checks the starts as [`new`](Self::new) does; on error the explorer is left idle.
+    pub fn reset(
+        &mut self,
+        grid: &Grid<CELLS>,
+        starts: &[Cell],
+        config: Config,
+    ) -> Result<(), SetupError> {
+        let dims = grid.dims();
+        if let Some(c) = grid.open_ring_cell() {
+            let (row, col) = dims.coords(c);
+            return Err(self.fail(SetupError::OpenBorder { row, col }));
+        }
+        for (agent, &c) in starts.iter().enumerate() {
+            if c.index() < dims.len() && !grid.is_free(c) {
+                let (row, col) = dims.coords(c);
+                return Err(self.fail(SetupError::StartOnWall { agent, row, col }));
+            }
+        }
+        self.reset_blind(dims, starts, config)
+    }
+
+    fn fail(&mut self, e: SetupError) -> SetupError {
+        self.stop = Some(StopReason::RoundLimit);
+        self.team.pos.clear();
+        self.team.goals.clear();
+        e
+    }
+
+    /// [`reset`](Self::reset) for a maze known only by its dimensions (see [`blind`](Self::blind)).
+    pub fn reset_blind(
+        &mut self,
+        dims: Dims,
+        starts: &[Cell],
+        config: Config,
+    ) -> Result<(), SetupError> {
+        let (rows, cols) = (dims.rows(), dims.cols());
+        if rows < 3 || cols < 3 {
+            return Err(self.fail(SetupError::MazeTooSmall { rows, cols }));
+        }
+        if dims.len() > CELLS {
+            return Err(self.fail(SetupError::MazeTooLarge {
+                rows,
+                cols,
+                capacity: CELLS,
+            }));
+        }
+        if starts.is_empty() {
+            return Err(self.fail(SetupError::NoAgents));
+        }
+        if starts.len() > AGENTS {
+            return Err(self.fail(SetupError::TooManyAgents {
+                agents: starts.len(),
+                capacity: AGENTS,
+            }));
+        }
+        let r = config.view_range;
+        if r == 0 || usize::from(r) > rows.max(cols) {
+            return Err(self.fail(SetupError::ViewRange {
+                range: r,
+                max: rows.max(cols),
+            }));
+        }
+        for (agent, &c) in starts.iter().enumerate() {
+            if c.index() >= dims.len() {
+                return Err(self.fail(SetupError::StartOutside { agent }));
+            }
+            if dims.is_ring(c) {
+                let (row, col) = dims.coords(c);
+                return Err(self.fail(SetupError::StartOnWall { agent, row, col }));
+            }
+            if let Some(other) = starts[..agent].iter().position(|&p| p == c) {
+                return Err(self.fail(SetupError::SharedStart { agent, other }));
+            }
+        }
+        let team = &mut self.team;
+        team.map.reset(dims);
+        team.range = r;
+        team.pos.clear();
+        team.goals.clear();
+        for &c in starts {
+            // Capacity was checked above.
+            let _ = team.pos.push(c);
+            let _ = team.goals.push(c);
+            team.map.set_occupied(c, true);
+        }
+        self.rounds = 0;
+        self.round_limit = config
+            .round_limit
+            .unwrap_or(Config::default_round_limit(dims));
+        self.cost = 0;
+        self.next_agent = 0;
+        self.in_round = false;
+        self.moved_in_round = 0;
+        self.idle_rounds = 0;
+        self.begun = false;
+        self.stop = None;
+        Ok(())
     }
 
     /// The initial sensing of every agent and the initial goal assignment. Called by the

@@ -24,6 +24,9 @@ pub struct Dims {
 }
 
 impl Dims {
+    /// A 1x1 grid (placeholder dimensions of an empty container).
+    pub const ONE: Dims = Dims { rows: 1, cols: 1 };
+
     /// Dimensions of `rows x cols`, or `None` if either is 0 or the grid has more than
     /// [`MAX_CELLS`] cells.
     pub const fn new(rows: usize, cols: usize) -> Option<Dims> {
@@ -308,6 +311,26 @@ impl<const CELLS: usize> Grid<CELLS> {
             dims,
             cells: [Terrain::Wall; CELLS],
         })
+    }
+
+    /// A 1x1 all-wall grid, to be [`reset`](Self::reset) before use; `const`, so a grid can
+    /// be a `static` or be built in place.
+    pub const fn empty() -> Self {
+        let () = Self::CAPACITY_OK;
+        Grid {
+            dims: Dims::ONE,
+            cells: [Terrain::Wall; CELLS],
+        }
+    }
+
+    /// Makes this an all-wall grid of `dims`; false (and unchanged) if it exceeds the capacity.
+    pub fn reset(&mut self, dims: Dims) -> bool {
+        if dims.len() > CELLS {
+            return false;
+        }
+        self.dims = dims;
+        self.cells[..dims.len()].fill(Terrain::Wall);
+        true
     }
 
     /// The cell capacity.

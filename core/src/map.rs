@@ -35,21 +35,36 @@ impl<const CELLS: usize> KnownMap<CELLS> {
     /// A map of `dims` where only the outer ring is known (as wall), or `None` if `dims`
     /// exceeds the capacity.
     pub fn new(dims: Dims) -> Option<Self> {
+        let mut m = Self::empty();
+        m.reset(dims).then_some(m)
+    }
+
+    /// A map of one cell, to be [`reset`](Self::reset) before use; `const`, so a map can be
+    /// a `static` or be built in place.
+    pub const fn empty() -> Self {
         let () = Self::CAPACITY_OK;
-        if dims.len() > CELLS {
-            return None;
-        }
-        let mut m = KnownMap {
-            dims,
+        KnownMap {
+            dims: Dims::ONE,
             cells: [0; CELLS],
-            unknown_interior: dims.interior_len() as u32,
-        };
+            unknown_interior: 0,
+        }
+    }
+
+    /// Forgets everything and starts over on `dims` (only the ring known). False, and the map
+    /// unchanged, if `dims` exceeds the capacity.
+    pub fn reset(&mut self, dims: Dims) -> bool {
+        if dims.len() > CELLS {
+            return false;
+        }
+        self.dims = dims;
+        self.unknown_interior = dims.interior_len() as u32;
+        self.cells[..dims.len()].fill(0);
         for c in dims.cells() {
             if dims.is_ring(c) {
-                m.cells[c.index()] = KNOWN | WALL;
+                self.cells[c.index()] = KNOWN | WALL;
             }
         }
-        Some(m)
+        true
     }
 
     /// The map's dimensions.

@@ -29,6 +29,20 @@ pub fn generate<const CELLS: usize, R: Rng + ?Sized>(
     p: f64,
     rng: &mut R,
 ) -> Result<Grid<CELLS>, SetupError> {
+    let mut grid = Grid::empty();
+    generate_into(&mut grid, rows, cols, p, rng)?;
+    Ok(grid)
+}
+
+/// [`generate`] into an existing grid, so a small target never holds two copies of a maze.
+/// Besides the grid it needs one `u16` per cell of scratch (on the stack).
+pub fn generate_into<const CELLS: usize, R: Rng + ?Sized>(
+    grid: &mut Grid<CELLS>,
+    rows: usize,
+    cols: usize,
+    p: f64,
+    rng: &mut R,
+) -> Result<(), SetupError> {
     if !(0.0..=1.0).contains(&p) {
         return Err(SetupError::ObstacleProbability(p));
     }
@@ -42,7 +56,9 @@ pub fn generate<const CELLS: usize, R: Rng + ?Sized>(
         capacity: CELLS,
     };
     let dims = Dims::new(gr, gc).ok_or(too_large)?;
-    let mut grid = Grid::<CELLS>::new(dims).ok_or(too_large)?;
+    if !grid.reset(dims) {
+        return Err(too_large);
+    }
     let (lr, lc) = (rows / 2, cols / 2);
     let grid_cell = |i: usize, j: usize| dims.cell(2 * i + 1, 2 * j + 1);
 
@@ -86,19 +102,25 @@ pub fn generate<const CELLS: usize, R: Rng + ?Sized>(
         }
     }
 
-    // 3. Crosses around the free cells of the carved maze.
-    let carved = grid.clone();
-    for c in dims.cells().filter(|&c| carved.is_free(c)) {
+    // 3. Crosses around the free cells of the carved maze: list them first (in the carving
+    // stack, empty now), since the crosses free more cells.
+    let mut carved = stack;
+    carved.clear();
+    for c in dims.cells().filter(|&c| grid.is_free(c)) {
+        // At most CELLS free cells: the push cannot fail.
+        let _ = carved.push(c.0);
+    }
+    for &i in &carved {
         if unit_f64(rng) < 1.0 - p {
             for d in Dir::SNEW {
-                if let Some(n) = dims.step(c, d) {
+                if let Some(n) = dims.step(Cell(i), d) {
                     grid.set(n, Terrain::Free);
                 }
             }
         }
     }
     // 4.-6. Wall ring, open up cells boxed in by four walls, wall ring again.
-    set_ring(&mut grid);
+    set_ring(grid);
     for c in dims.cells() {
         let mut ns = [Cell::default(); 4];
         let mut all_walls = true;
@@ -117,8 +139,8 @@ pub fn generate<const CELLS: usize, R: Rng + ?Sized>(
             }
         }
     }
-    set_ring(&mut grid);
-    Ok(grid)
+    set_ring(grid);
+    Ok(())
 }
 
 fn set_ring<const CELLS: usize>(grid: &mut Grid<CELLS>) {

@@ -71,3 +71,44 @@ fn ratio(a: usize, b: usize) -> f64 {
 pub fn exploration_time(total_planning_s: f64, agents: usize, rounds: u32) -> f64 {
     total_planning_s / agents.max(1) as f64 * f64::from(rounds)
 }
+
+/// A checksum of a whole trace (every agent's position after every round): 64-bit FNV-1a
+/// over `(row, col)` as little-endian `u16`s. The firmware and the host compute the same one,
+/// so a run on a microcontroller can be compared with the simulator in 8 bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TraceHash(u64);
+
+impl Default for TraceHash {
+    fn default() -> Self {
+        TraceHash::new()
+    }
+}
+
+impl TraceHash {
+    const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+
+    /// The checksum of an empty trace.
+    pub const fn new() -> Self {
+        TraceHash(Self::OFFSET)
+    }
+
+    /// Adds one round's positions.
+    pub fn push(&mut self, dims: &crate::grid::Dims, positions: &[crate::grid::Cell]) {
+        for &p in positions {
+            let (r, c) = dims.coords(p);
+            for b in (r as u16)
+                .to_le_bytes()
+                .into_iter()
+                .chain((c as u16).to_le_bytes())
+            {
+                self.0 = (self.0 ^ u64::from(b)).wrapping_mul(Self::PRIME);
+            }
+        }
+    }
+
+    /// The checksum so far.
+    pub const fn value(&self) -> u64 {
+        self.0
+    }
+}

@@ -211,6 +211,8 @@ pub struct RunResult {
     pub exploration_time_s: f64,
     /// Interior cells still unknown at the end.
     pub unknown_left: usize,
+    /// Checksum of the whole trace (core's `TraceHash`), as the firmware reports it.
+    pub trace_checksum: String,
     /// `trace[r]` = positions after round `r + 1`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trace: Option<Vec<Vec<[usize; 2]>>>,
@@ -353,6 +355,7 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
     let mut trace = record.trace.then(Vec::new);
     let mut goals = (record.trace && uses_goals).then(Vec::new);
     let mut planning = 0.0f64;
+    let mut hash = mazeswarm_core::metrics::TraceHash::new();
     let t0 = Instant::now();
     let Ok(()) = ex.begin(&mut grid);
     planning += t0.elapsed().as_secs_f64();
@@ -368,6 +371,7 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         let Ok(done) = ex.step_round(&mut grid);
         planning += t.elapsed().as_secs_f64();
         if ex.rounds() > before {
+            hash.push(&dims, ex.positions());
             if let Some(t) = trace.as_mut() {
                 t.push(coords(ex.positions()));
             }
@@ -397,6 +401,7 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         planning_s: planning,
         exploration_time_s: mazeswarm_core::metrics::exploration_time(planning, agents, m.rounds),
         unknown_left: ex.map().unknown_count(),
+        trace_checksum: format!("{:#018x}", hash.value()),
         trace,
         goals,
     })

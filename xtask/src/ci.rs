@@ -42,6 +42,36 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
             .args(["doc", "--workspace", "--no-deps"])
             .env("RUSTDOCFLAGS", "-D warnings"),
     );
+    // The firmware example is its own workspace: format, clippy for its target, and the
+    // host tests of its robot layer (mock embedded-hal devices).
+    let fw = r.join("firmware-example");
+    step(
+        &mut failures,
+        "firmware: cargo fmt --check",
+        cargo().current_dir(&fw).args(["fmt", "--", "--check"]),
+    );
+    if let Err(e) = crate::util::ensure_target("thumbv7m-none-eabi") {
+        failures.push(format!("target thumbv7m-none-eabi: {e}"));
+    }
+    step(
+        &mut failures,
+        "firmware: cargo clippy (thumbv7m-none-eabi, warnings denied)",
+        cargo()
+            .current_dir(&fw)
+            .args(["clippy", "--release", "--", "-D", "warnings"]),
+    );
+    match crate::util::host_triple() {
+        Ok(host) => {
+            step(
+                &mut failures,
+                "firmware: host tests of the robot layer",
+                cargo()
+                    .current_dir(&fw)
+                    .args(["test", "--target", &host, "--lib", "--tests"]),
+            );
+        }
+        Err(e) => failures.push(e),
+    }
     for (name, sub) in [
         (
             "nostd",

@@ -8,6 +8,7 @@
 //! Each subcommand runs all of its checks and reports every failure at the end.
 
 mod ci;
+mod elf;
 mod mem;
 mod nostd;
 mod qemu;

@@ -1,8 +1,265 @@
-//! `cargo xtask mem`: memory bounds against a budget (not built yet).
+//! `cargo xtask mem`: the memory bounds, measured and checked against
+//! `firmware-example/mem-budget.txt`.
+//!
+//! - `size_of` of the planner (an `Explorer` with each method) for the supported capacities,
+//!   as the firmware reports it from the target;
+//! - each firmware binary's flash and static RAM per section of the linked ELF;
+//! - the stack's high-water mark during the binary's full explorations, measured in QEMU from
+//!   the painted stack (cortex-m-rt `paint-stack`);
+//! - that no allocator is linked, and how many panic call sites are.
+//!
+//! A figure above its budget, or above the hard targets (cu_new 15x15 x 10 agents: 4 KiB of
+//! RAM; 64x64 x 16 agents: 32 KiB), fails. `--save` rewrites the budget from the figures.
 
-use crate::util::Failures;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
-pub fn run(_args: &[String]) -> Result<(), Failures> {
-    eprintln!("xtask mem: the firmware example does not exist yet; nothing to measure");
-    Ok(())
+use crate::elf;
+use crate::qemu::{BINARIES, build_firmware, lines, run_elf};
+use crate::util::{Failures, ensure_component, output};
+
+const BUDGET: &str = "firmware-example/mem-budget.txt";
+
+/// The hard targets: static RAM plus measured stack, bytes.
+const TARGETS: [(&str, u64); 2] = [
+    ("cu_new.ram_total", 4096),
+    ("cu_new_64.ram_total", 32 * 1024),
+];
+
+fn llvm_objdump() -> Result<PathBuf, String> {
+    ensure_component("llvm-tools")?;
+    let sysroot = output(Command::new("rustc").args(["--print", "sysroot"]))?;
+    let host = crate::util::host_triple()?;
+    let p = PathBuf::from(sysroot.trim())
+        .join("lib/rustlib")
+        .join(host)
+        .join("bin/llvm-objdump");
+    if p.is_file() {
+        Ok(p)
+    } else {
+        Err(format!("{} is missing", p.display()))
+    }
+}
+
+/// Call sites of panicking functions in the disassembly.
+fn panic_sites(objdump: &Path, elf_path: &Path) -> Result<usize, String> {
+    let dis = output(
+        Command::new(objdump)
+            .args(["-d", "--demangle", "--no-show-raw-insn"])
+            .arg(elf_path),
+    )?;
+    Ok(dis
+        .lines()
+        .filter(|l| {
+            let l = l.trim_start();
+            let call = l
+                .split_whitespace()
+                .nth(1)
+                .is_some_and(|op| op == "bl" || op.starts_with("b.") || op == "b" || op == "b.w");
+            call && l.contains('<') && {
+                let target = &l[l.find('<').unwrap_or(0)..];
+                target.contains("panic")
+                    || target.contains("unwrap_failed")
+                    || target.contains("expect_failed")
+                    || target.contains("_fail>")
+                    || target.contains("_fail+")
+            }
+        })
+        .count())
+}
+
+fn read_budget(path: &Path) -> BTreeMap<String, u64> {
+    std::fs::read_to_string(path)
+        .unwrap_or_default()
+        .lines()
+        .filter(|l| !l.trim_start().starts_with('#'))
+        .filter_map(|l| {
+            let (k, v) = l.split_once('=')?;
+            Some((k.trim().to_owned(), v.trim().parse().ok()?))
+        })
+        .collect()
+}
+
+pub fn run(args: &[String]) -> Result<(), Failures> {
+    let save = args.iter().any(|a| a == "--save");
+    let mut failures = Failures::new();
+    let dir = match build_firmware() {
+        Ok(d) => d,
+        Err(e) => return Err(vec![format!("firmware build: {e}")]),
+    };
+    let objdump = llvm_objdump();
+    if let Err(e) = &objdump {
+        failures.push(format!("llvm-objdump: {e}"));
+    }
+    let mut figures: BTreeMap<String, u64> = BTreeMap::new();
+    let mut size_lines = Vec::new();
+    println!(
+        "\n| binary | flash (text + rodata + data) | static RAM (data + bss) | stack high-water | RAM total | planner (size_of) | panic sites | allocator |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|---|");
+    for bin in BINARIES {
+        let path = dir.join(bin);
+        let bytes = match std::fs::read(&path) {
+            Ok(b) => b,
+            Err(e) => {
+                failures.push(format!("{}: {e}", path.display()));
+                continue;
+            }
+        };
+        let (sections, symbols) = match (elf::sections(&bytes), elf::symbols(&bytes)) {
+            (Ok(s), Ok(y)) => (s, y),
+            (Err(e), _) | (_, Err(e)) => {
+                failures.push(format!("{bin}: {e}"));
+                continue;
+            }
+        };
+        let alloc = |s: &&elf::Section| s.flags & elf::SHF_ALLOC != 0;
+        let flash: u64 = sections
+            .iter()
+            .filter(alloc)
+            .filter(|s| s.kind != elf::SHT_NOBITS)
+            .map(|s| u64::from(s.size))
+            .sum();
+        let ram: u64 = sections
+            .iter()
+            .filter(alloc)
+            .filter(|s| s.flags & elf::SHF_WRITE != 0)
+            .map(|s| u64::from(s.size))
+            .sum();
+        let section_list: Vec<String> = sections
+            .iter()
+            .filter(alloc)
+            .filter(|s| s.size > 0)
+            .map(|s| format!("{} {}", s.name, s.size))
+            .collect();
+        let allocator: Vec<&String> = symbols
+            .iter()
+            .filter(|s| {
+                s.contains("__rust_alloc") || s.contains("__rdl_alloc") || s.contains("__rg_alloc")
+            })
+            .collect();
+        if !allocator.is_empty() {
+            failures.push(format!("{bin} links an allocator: {allocator:?}"));
+        }
+        let panics = objdump
+            .as_ref()
+            .ok()
+            .and_then(|o| panic_sites(o, &path).ok());
+        let out = match run_elf(&path) {
+            Ok(o) => o,
+            Err(e) => {
+                failures.push(e);
+                continue;
+            }
+        };
+        size_lines.extend(lines(&out, "size"));
+        let Some(m) = lines(&out, "mem").into_iter().next() else {
+            failures.push(format!("{bin}: the firmware printed no `mem` line"));
+            continue;
+        };
+        let num = |k: &str| m.get(k).and_then(|v| v.parse::<u64>().ok()).unwrap_or(0);
+        let stack = num("stack_used");
+        let explorer = num("explorer_bytes");
+        println!(
+            "| {bin} ({} cells, {} agents) | {flash} | {ram} | {stack} | **{}** | {explorer} | {} | {} |",
+            num("cells"),
+            num("agents"),
+            ram + stack,
+            panics.map_or("?".to_owned(), |p| p.to_string()),
+            if allocator.is_empty() {
+                "none"
+            } else {
+                "LINKED"
+            }
+        );
+        eprintln!("    {bin} sections: {}", section_list.join(", "));
+        figures.insert(format!("{bin}.flash"), flash);
+        figures.insert(format!("{bin}.static_ram"), ram);
+        figures.insert(format!("{bin}.stack"), stack);
+        figures.insert(format!("{bin}.ram_total"), ram + stack);
+        figures.insert(format!("{bin}.explorer"), explorer);
+        if let Some(p) = panics {
+            figures.insert(format!("{bin}.panic_sites"), p as u64);
+        }
+    }
+    if !size_lines.is_empty() {
+        println!(
+            "\nPlanner size (`size_of::<Explorer<CELLS, AGENTS, M>>()` on thumbv7m, bytes):\n"
+        );
+        println!(
+            "| capacity | cu_new | nf | cu_mnm | cu_jgr | cu_bso | flood_fill | hedac f32 | hedac f64 | hedac I16F16 | maze (Grid) |"
+        );
+        println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+        for s in &size_lines {
+            let g = |k: &str| s.get(k).cloned().unwrap_or_default();
+            println!(
+                "| {} cells x {} agents | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                g("cells"),
+                g("agents"),
+                g("cu_new"),
+                g("nf"),
+                g("cu_mnm"),
+                g("cu_jgr"),
+                g("cu_bso"),
+                g("flood_fill"),
+                g("hedac_f32"),
+                g("hedac_f64"),
+                g("hedac_fixed"),
+                g("grid")
+            );
+            for k in ["cu_new", "nf", "hedac_f32"] {
+                if let Ok(v) = g(k).parse::<u64>() {
+                    figures.insert(format!("planner.{}x{}.{k}", g("cells"), g("agents")), v);
+                }
+            }
+        }
+    }
+    for (k, limit) in TARGETS {
+        match figures.get(k) {
+            Some(&v) if v > limit => {
+                failures.push(format!("{k} = {v} bytes exceeds the target of {limit}"))
+            }
+            Some(_) => {}
+            None => failures.push(format!("{k} was not measured")),
+        }
+    }
+    let budget_path = crate::util::root().join(BUDGET);
+    if save {
+        let mut text = String::from(
+            "# Memory budget of the firmware example, checked by `cargo xtask mem`.\n\
+             # Rewritten from the measured figures by `cargo xtask mem --save`; bytes.\n\
+             # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new_64.ram_total <= 32768.\n",
+        );
+        for (k, v) in &figures {
+            text.push_str(&format!("{k} = {v}\n"));
+        }
+        if let Err(e) = std::fs::write(&budget_path, text) {
+            failures.push(format!("{}: {e}", budget_path.display()));
+        } else {
+            eprintln!("xtask mem: wrote {}", budget_path.display());
+        }
+    } else {
+        let budget = read_budget(&budget_path);
+        if budget.is_empty() {
+            failures.push(format!(
+                "{} is missing or empty: run `cargo xtask mem --save`",
+                budget_path.display()
+            ));
+        }
+        for (k, v) in &figures {
+            match budget.get(k) {
+                Some(b) if v > b => failures.push(format!("{k} = {v} exceeds its budget of {b}")),
+                Some(_) => {}
+                None => failures.push(format!(
+                    "{k} = {v} has no budget in {BUDGET} (run `cargo xtask mem --save`)"
+                )),
+            }
+        }
+    }
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(failures)
+    }
 }

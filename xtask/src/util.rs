@@ -107,3 +107,11 @@ pub fn ensure_program(program: &str, package: &str) -> Result<(), String> {
         ))
     }
 }
+
+/// The host's target triple (`rustc -vV`).
+pub fn host_triple() -> Result<String, String> {
+    output(Command::new("rustc").arg("-vV"))?
+        .lines()
+        .find_map(|l| l.strip_prefix("host: ").map(str::to_owned))
+        .ok_or_else(|| "rustc -vV names no host".to_owned())
+}
