@@ -24,7 +24,7 @@ use heapless::Vec;
 
 use crate::error::SetupError;
 use crate::grid::{Cell, Dims, Dir, Grid};
-use crate::map::KnownMap;
+use crate::map::{Knowledge, KnownMap};
 use crate::methods::{Method, MethodKind};
 use crate::search::Bfs;
 use crate::sense::{AgentId, World, sense};
@@ -41,6 +41,10 @@ pub struct Config {
     /// Rounds after which a run stops with [`StopReason::RoundLimit`]; `None` takes
     /// [`Config::default_round_limit`].
     pub round_limit: Option<u32>,
+    /// Rounds without any newly known cell after which a run stops with
+    /// [`StopReason::RoundLimit`] (agents going round in circles); `None` takes
+    /// [`Config::default_progress_window`].
+    pub progress_window: Option<u32>,
 }
 
 impl Default for Config {
@@ -48,6 +52,7 @@ impl Default for Config {
         Config {
             view_range: DEFAULT_VIEW_RANGE,
             round_limit: None,
+            progress_window: None,
         }
     }
 }
@@ -56,6 +61,12 @@ impl Config {
     /// Ten rounds per cell, plus 100: every method that makes progress finishes far sooner.
     pub const fn default_round_limit(dims: Dims) -> u32 {
         10 * dims.len() as u32 + 100
+    }
+
+    /// One round per cell, plus 100: longer than any walk to a frontier, so a run that learns
+    /// nothing for that long is going round in circles.
+    pub const fn default_progress_window(dims: Dims) -> u32 {
+        dims.len() as u32 + 100
     }
 }
 
@@ -68,7 +79,8 @@ pub enum StopReason {
     Stuck,
     /// HEDAC: the tenth round without any move.
     Stalled,
-    /// The round limit was reached.
+    /// The round limit was reached, or nothing was learned for the progress window, or (for
+    /// HEDAC, whose own rule would never end the run) no unknown cell can be reached.
     RoundLimit,
 }
 
@@ -119,6 +131,11 @@ pub struct Explorer<const CELLS: usize, const AGENTS: usize, M> {
     bfs: Bfs<CELLS>,
     rounds: u32,
     round_limit: u32,
+    progress_window: u32,
+    last_progress: u32,
+    unknown_before: usize,
+    pending: Vec<Option<Cell>, AGENTS>,
+    merged_in_round: bool,
     cost: u64,
     next_agent: usize,
     in_round: bool,
@@ -167,12 +184,18 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
                 map: KnownMap::empty(),
                 pos: Vec::new(),
                 goals: Vec::new(),
+                active: Vec::new(),
                 range: DEFAULT_VIEW_RANGE,
             },
             method,
             bfs: Bfs::new(),
             rounds: 0,
             round_limit: 0,
+            progress_window: 0,
+            last_progress: 0,
+            unknown_before: 0,
+            pending: Vec::new(),
+            merged_in_round: false,
             cost: 0,
             next_agent: 0,
             in_round: false,
@@ -209,6 +232,8 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         self.stop = Some(StopReason::RoundLimit);
         self.team.pos.clear();
         self.team.goals.clear();
+        self.team.active.clear();
+        self.pending.clear();
         e
     }
 
@@ -263,16 +288,26 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         team.range = r;
         team.pos.clear();
         team.goals.clear();
+        team.active.clear();
+        self.pending.clear();
         for &c in starts {
             // Capacity was checked above.
             let _ = team.pos.push(c);
             let _ = team.goals.push(c);
+            let _ = team.active.push(true);
+            let _ = self.pending.push(None);
             team.map.set_occupied(c, true);
         }
         self.rounds = 0;
         self.round_limit = config
             .round_limit
             .unwrap_or(Config::default_round_limit(dims));
+        self.progress_window = config
+            .progress_window
+            .unwrap_or(Config::default_progress_window(dims));
+        self.last_progress = 0;
+        self.unknown_before = team.map.unknown_count();
+        self.merged_in_round = false;
         self.cost = 0;
         self.next_agent = 0;
         self.in_round = false;
@@ -306,42 +341,53 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         }
         self.begin(world)?;
         if !self.in_round {
-            if self.team.map.is_complete() {
-                return Ok(self.finish(StopReason::Explored));
-            }
-            if self.rounds >= self.round_limit {
-                return Ok(self.finish(StopReason::RoundLimit));
+            if let Some(r) = self.check_stop() {
+                return Ok(self.finish(r));
             }
             self.rounds += 1;
             self.moved_in_round = 0;
+            self.merged_in_round = false;
             self.in_round = true;
             self.method.begin_round(&self.team);
         }
         let i = self.next_agent;
-        let from = self.team.pos[i];
-        let dims = self.team.dims();
-        let planned = self.method.next_cell(&self.team, i, &mut self.bfs);
+        let range = self.team.range;
         let mut step = Step::Stayed { agent: i };
-        if let Some(to) = planned {
-            if let Some(dir) = Dir::between(&dims, from, to) {
-                if self.team.map.is_passable(to, true) {
-                    world.drive(i, from, dir)?;
-                    self.team.map.set_occupied(from, false);
-                    self.team.map.set_occupied(to, true);
-                    self.team.pos[i] = to;
-                    self.cost += 1;
-                    self.moved_in_round += 1;
-                    step = Step::Moved { agent: i, from, to };
+        let mut sensed = Ok(());
+        if self.team.is_active(i) {
+            // What this robot sensed a round ago and the link delayed reaches the team now.
+            if let Some(p) = self.pending[i].take() {
+                if let Err(e) = sense(&mut self.team.map, world, i, p, range) {
+                    self.pending[i] = Some(p);
+                    return Err(e);
+                }
+                self.merged_in_round = true;
+            }
+            let from = self.team.pos[i];
+            let dims = self.team.dims();
+            let planned = self.method.next_cell(&self.team, i, &mut self.bfs);
+            if let Some(to) = planned {
+                // Only into a cell the team knows to be free and nobody occupies.
+                let known_free = self.team.map.knowledge(to) == Knowledge::Free;
+                if let Some(dir) = Dir::between(&dims, from, to).filter(|_| known_free) {
+                    if self.team.map.is_passable(to, true) {
+                        world.drive(i, from, dir)?;
+                        self.team.map.set_occupied(from, false);
+                        self.team.map.set_occupied(to, true);
+                        self.team.pos[i] = to;
+                        self.cost += 1;
+                        self.moved_in_round += 1;
+                        step = Step::Moved { agent: i, from, to };
+                    }
                 }
             }
+            let at = self.team.pos[i];
+            if world.delivered(i) {
+                sensed = sense(&mut self.team.map, world, i, at, range);
+            } else {
+                self.pending[i] = Some(at);
+            }
         }
-        let sensed = sense(
-            &mut self.team.map,
-            world,
-            i,
-            self.team.pos[i],
-            self.team.range,
-        );
         self.next_agent += 1;
         if self.next_agent == self.team.len() {
             self.end_round();
@@ -349,17 +395,79 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         sensed.map(|()| step)
     }
 
+    /// The checks at the start of a round: complete, round limit, progress window, and for
+    /// methods that need it, whether anything unknown can still be reached.
+    fn check_stop(&mut self) -> Option<StopReason> {
+        if self.team.map.is_complete() {
+            return Some(StopReason::Explored);
+        }
+        if self.rounds >= self.round_limit
+            || self.rounds - self.last_progress >= self.progress_window
+        {
+            return Some(StopReason::RoundLimit);
+        }
+        let waiting = self.pending.iter().any(Option::is_some);
+        if self.method.ends_when_unreachable()
+            && !waiting
+            && self.unreachable_unknown() == self.team.map.unknown_count()
+        {
+            return Some(StopReason::RoundLimit);
+        }
+        None
+    }
+
     fn end_round(&mut self) {
         self.next_agent = 0;
         self.in_round = false;
         self.method.assign(&mut self.team, &mut self.bfs, false);
-        if self.moved_in_round == 0 {
+        let unknown = self.team.map.unknown_count();
+        if unknown < self.unknown_before {
+            self.last_progress = self.rounds;
+            self.unknown_before = unknown;
+        }
+        let waiting = self.pending.iter().any(Option::is_some);
+        if self.moved_in_round == 0 && !self.merged_in_round && !waiting {
             self.idle_rounds += 1;
             let (limit, reason) = self.method.idle_stop();
             if self.idle_rounds >= limit {
                 self.stop = Some(reason);
             }
         }
+    }
+
+    /// Robot `agent` fails now: it stops moving and sensing, stays where it is as an
+    /// obstacle, its delayed observations are lost, and assignments ignore it (cu_new no
+    /// longer reserves its goal). Returns false if there is no such working robot.
+    pub fn fail_agent(&mut self, agent: AgentId) -> bool {
+        if !self.team.is_active(agent) {
+            return false;
+        }
+        self.team.active[agent] = false;
+        self.team.goals[agent] = self.team.pos[agent];
+        self.pending[agent] = None;
+        true
+    }
+
+    /// Unknown cells that no working agent can reach (walls block, agents do not): what no
+    /// method could ever explore from here.
+    pub fn unreachable_unknown(&mut self) -> usize {
+        let starts: Vec<Cell, AGENTS> = self.team.active_positions().collect();
+        if starts.is_empty() {
+            return self.team.map.unknown_count();
+        }
+        self.bfs
+            .run_multi(&self.team.map, &starts, crate::search::Blocking::NoAgents);
+        let dist = self.bfs.dist();
+        self.team
+            .map
+            .unknown_cells()
+            .filter(|c| dist[c.index()] == crate::search::INF)
+            .count()
+    }
+
+    /// Observations the link has delayed and not yet delivered.
+    pub fn pending_deliveries(&self) -> usize {
+        self.pending.iter().filter(|p| p.is_some()).count()
     }
 
     fn finish(&mut self, reason: StopReason) -> Step {

@@ -35,6 +35,7 @@
 
 pub mod error;
 pub mod explorer;
+pub mod faults;
 pub mod grid;
 pub mod map;
 pub mod maze;

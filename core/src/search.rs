@@ -53,14 +53,31 @@ pub fn bfs_into<const CELLS: usize>(
     dist: &mut [u16],
     queue: &mut Vec<u16, CELLS>,
 ) {
+    bfs_multi_into(map, &[start], blocking, target, dist, queue);
+}
+
+/// Breadth-first search from several starts at once (distance to the nearest start).
+pub fn bfs_multi_into<const CELLS: usize>(
+    map: &KnownMap<CELLS>,
+    starts: &[Cell],
+    blocking: Blocking,
+    target: Option<Cell>,
+    dist: &mut [u16],
+    queue: &mut Vec<u16, CELLS>,
+) {
     let dims = map.dims();
     let n = dims.len();
     let dist = &mut dist[..n];
     dist.fill(INF);
     queue.clear();
-    dist[start.index()] = 0;
-    if queue.push(start.0).is_err() || target == Some(start) {
-        return;
+    for &s in starts {
+        if dist[s.index()] == 0 {
+            continue;
+        }
+        dist[s.index()] = 0;
+        if queue.push(s.0).is_err() || target == Some(s) {
+            return;
+        }
     }
     let agents_block = blocking == Blocking::Agents;
     let cols = dims.cols();
@@ -208,6 +225,11 @@ impl<const CELLS: usize> Bfs<CELLS> {
         dist: &mut [u16],
     ) {
         bfs_into(map, start, blocking, None, dist, &mut self.queue);
+    }
+
+    /// Runs a search from several starts at once (agents block per `blocking`).
+    pub fn run_multi(&mut self, map: &KnownMap<CELLS>, starts: &[Cell], blocking: Blocking) {
+        bfs_multi_into(map, starts, blocking, None, &mut self.dist, &mut self.queue);
     }
 
     /// Distances of the last search ([`INF`] = unreachable).

@@ -29,6 +29,14 @@ pub trait World {
         let _ = (agent, from, dir);
         Ok(())
     }
+
+    /// Whether what agent `agent` senses in this turn reaches the team now. A message that
+    /// does not is delivered one round late, at the start of the agent's next turn. The
+    /// default is a perfect link.
+    fn delivered(&mut self, agent: AgentId) -> bool {
+        let _ = agent;
+        true
+    }
 }
 
 impl<const CELLS: usize> World for Grid<CELLS> {
@@ -48,6 +56,10 @@ impl<W: World + ?Sized> World for &mut W {
 
     fn drive(&mut self, agent: AgentId, from: Cell, dir: Dir) -> Result<(), W::Error> {
         (**self).drive(agent, from, dir)
+    }
+
+    fn delivered(&mut self, agent: AgentId) -> bool {
+        (**self).delivered(agent)
     }
 }
 

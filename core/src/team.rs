@@ -14,6 +14,7 @@ pub struct Team<const CELLS: usize, const AGENTS: usize> {
     pub(crate) map: KnownMap<CELLS>,
     pub(crate) pos: Vec<Cell, AGENTS>,
     pub(crate) goals: Vec<Cell, AGENTS>,
+    pub(crate) active: Vec<bool, AGENTS>,
     pub(crate) range: u8,
 }
 
@@ -58,6 +59,22 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
         self.goals[agent] = goal;
     }
 
+    /// True while `agent` works; a failed robot stays where it is as an obstacle, does not
+    /// sense, and takes no part in the assignment.
+    pub fn is_active(&self, agent: AgentId) -> bool {
+        self.active.get(agent).copied().unwrap_or(false)
+    }
+
+    /// The agents that work, in order.
+    pub fn active_agents(&self) -> impl Iterator<Item = AgentId> + '_ {
+        (0..self.len()).filter(|&i| self.is_active(i))
+    }
+
+    /// Positions of the agents that work.
+    pub fn active_positions(&self) -> impl Iterator<Item = Cell> + '_ {
+        self.active_agents().map(|i| self.pos[i])
+    }
+
     /// The view range `R`.
     pub fn view_range(&self) -> u8 {
         self.range
@@ -67,6 +84,13 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
     /// unknown (SPEC section 5).
     pub fn keeps_goal(&self, agent: AgentId, initial: bool) -> bool {
         !initial && self.map.is_unknown(self.goals[agent])
+    }
+
+    /// The agents an assignment gives goals to, in order: the active ones, except those that
+    /// keep their goal (see [`keeps_goal`](Self::keeps_goal)).
+    pub fn to_assign(&self, initial: bool) -> impl Iterator<Item = AgentId> + '_ {
+        self.active_agents()
+            .filter(move |&i| !self.keeps_goal(i, initial))
     }
 }
 
@@ -112,11 +136,13 @@ pub(crate) fn team_from_ascii<const CELLS: usize, const AGENTS: usize>(
         map,
         pos: Vec::new(),
         goals: Vec::new(),
+        active: Vec::new(),
         range,
     };
     for (_, c) in agents {
         team.pos.push(c).unwrap();
         team.goals.push(c).unwrap();
+        team.active.push(true).unwrap();
     }
     team
 }

@@ -312,6 +312,7 @@ fn simulate_in<const C: usize, const A: usize>(
     let config = Config {
         view_range: spec.view_range,
         round_limit: spec.round_limit,
+        progress_window: None,
     };
     let p = &spec.params;
     let lambda = p.lambda_for(spec.kind);

@@ -38,7 +38,9 @@ pub(crate) fn fill_table<const CELLS: usize, const AGENTS: usize>(
     table: &mut [[u16; CELLS]],
 ) {
     for (k, row) in table.iter_mut().enumerate().take(team.len()) {
-        bfs.run_into(team.map(), team.position(k), Blocking::NoAgents, row);
+        if team.is_active(k) {
+            bfs.run_into(team.map(), team.position(k), Blocking::NoAgents, row);
+        }
     }
 }
 
@@ -55,12 +57,15 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuBso<CE
         fill_table(team, bfs, &mut self.table);
         let table = &self.table[..n];
         for i in 0..n {
+            if !team.is_active(i) {
+                continue;
+            }
             let p = |j: usize| -> usize {
                 let own = table[i][j];
                 table
                     .iter()
                     .enumerate()
-                    .filter(|&(k, row)| k != i && row[j] < own)
+                    .filter(|&(k, row)| k != i && team.is_active(k) && row[j] < own)
                     .count()
             };
             let mut min_p = usize::MAX;

@@ -45,7 +45,7 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuJgr {
         let range = team.view_range();
         let area = PI * f64::from(range) * f64::from(range);
         for i in 0..team.len() {
-            if team.keeps_goal(i, initial) {
+            if !team.is_active(i) || team.keeps_goal(i, initial) {
                 continue;
             }
             let at = team.position(i);

@@ -38,7 +38,7 @@ impl<const CELLS: usize, const AGENTS: usize, R: Rng> Method<CELLS, AGENTS> for 
         }
         let dims = team.dims();
         for i in 0..team.len() {
-            if team.keeps_goal(i, initial) {
+            if !team.is_active(i) || team.keeps_goal(i, initial) {
                 continue;
             }
             let at = team.position(i);
@@ -53,11 +53,9 @@ impl<const CELLS: usize, const AGENTS: usize, R: Rng> Method<CELLS, AGENTS> for 
                     .filter(|c| dist[c.index()] == min)
                 {
                     let utility: u32 = team
-                        .positions()
-                        .iter()
-                        .enumerate()
-                        .filter(|&(j, _)| j != i)
-                        .map(|(_, &p)| dims.manhattan(k, p))
+                        .active_agents()
+                        .filter(|&j| j != i)
+                        .map(|j| dims.manhattan(k, team.position(j)))
                         .sum();
                     if i64::from(utility) > best {
                         best = i64::from(utility);

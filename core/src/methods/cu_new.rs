@@ -64,7 +64,7 @@ impl CuNew {
                 .unknown_cells()
                 .filter(move |&c| dist[c.index()] == min && in_r(c))
         };
-        let mnm = |k: Cell| -> u32 { team.positions().iter().map(|&p| dims.manhattan(k, p)).sum() };
+        let mnm = |k: Cell| -> u32 { team.active_positions().map(|p| dims.manhattan(k, p)).sum() };
         let jgr = |k: Cell| -> u32 {
             let mut sum = 0;
             walk_back(&dims, dist, k, PathRule::Snew, |x| {
@@ -102,11 +102,11 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
         if unknown == 0 {
             return;
         }
-        let distinct = unknown >= team.len();
+        let distinct = unknown >= team.active_agents().count();
         // The cells removed from R: at most one per agent.
         let mut reserved: Vec<Cell, AGENTS> = Vec::new();
         if distinct {
-            for i in 0..team.len() {
+            for i in team.active_agents() {
                 let g = team.goals()[i];
                 if team.map().is_unknown(g) && !reserved.contains(&g) {
                     let _ = reserved.push(g);
@@ -114,7 +114,7 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
             }
         }
         for i in 0..team.len() {
-            if team.keeps_goal(i, initial) {
+            if !team.is_active(i) || team.keeps_goal(i, initial) {
                 continue;
             }
             let at = team.position(i);

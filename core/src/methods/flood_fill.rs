@@ -23,6 +23,9 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for FloodFil
             return;
         };
         for i in 0..team.len() {
+            if !team.is_active(i) {
+                continue;
+            }
             bfs.run(team.map(), team.position(i), Blocking::NoAgents, None);
             let dist = bfs.dist();
             let mut goal = first_unknown;

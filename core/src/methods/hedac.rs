@@ -247,6 +247,10 @@ impl<T: FieldNum, const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS>
     fn idle_stop(&self) -> (u32, StopReason) {
         (STALL_ROUNDS, StopReason::Stalled)
     }
+
+    fn ends_when_unreachable(&self) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]

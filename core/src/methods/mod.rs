@@ -56,6 +56,13 @@ pub trait Method<const CELLS: usize, const AGENTS: usize> {
     fn idle_stop(&self) -> (u32, StopReason) {
         (1, StopReason::Stuck)
     }
+
+    /// True for a method whose own rules never end a run in which no unknown cell can be
+    /// reached any more (HEDAC: its agents keep moving). The explorer ends such a run with
+    /// [`StopReason::RoundLimit`] as soon as it happens instead of at the round limit.
+    fn ends_when_unreachable(&self) -> bool {
+        false
+    }
 }
 
 /// The first step on the `rule` path from `agent` to its goal, on the planning grid where
@@ -318,5 +325,9 @@ impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> Method<CELLS, A
 
     fn idle_stop(&self) -> (u32, StopReason) {
         dispatch!(self, m => Method::<CELLS, AGENTS>::idle_stop(m))
+    }
+
+    fn ends_when_unreachable(&self) -> bool {
+        dispatch!(self, m => Method::<CELLS, AGENTS>::ends_when_unreachable(m))
     }
 }

@@ -46,7 +46,7 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Nf {
             return;
         }
         for i in 0..team.len() {
-            if team.keeps_goal(i, initial) {
+            if !team.is_active(i) || team.keeps_goal(i, initial) {
                 continue;
             }
             let at = team.position(i);
