@@ -72,6 +72,7 @@ pub fn steps_per_second(
         field,
         view_range: 2,
         round_limit: None,
+        faults: Default::default(),
     };
     let mut steps = 0u64;
     let mut secs = 0.0;
@@ -269,6 +270,7 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
                 field,
                 view_range: 2,
                 round_limit: None,
+                faults: Default::default(),
             };
             let r64 = simulate(maze, starts, &spec(FieldType::F64), record())
                 .map_err(|e| e.to_string())?;

@@ -109,6 +109,12 @@ struct SweepArgs {
     /// The paper's table, compared with when the groups match.
     #[arg(long, default_value = "../shared/reference/paper-15x15.csv")]
     paper: PathBuf,
+    /// Fault settings besides the fault-free one: agent 0 fails at each of these rounds.
+    #[arg(long, value_delimiter = ',', value_parser = clap::value_parser!(u32).range(1..))]
+    fail_rounds: Vec<u32>,
+    /// Fault settings: message loss probabilities (observations a round late).
+    #[arg(long, value_delimiter = ',', value_parser = parse_prob)]
+    loss_probs: Vec<f64>,
 }
 
 fn parse_shard(s: &str) -> Result<(u32, u32), String> {
@@ -189,6 +195,37 @@ struct RunArgs {
     /// Print the result as one JSON line instead of text.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    faults: FaultArgs,
+}
+
+#[derive(Args, Debug, Clone, Copy)]
+struct FaultArgs {
+    /// A robot fails: AGENT@ROUND (0-based agent; it does not act from that round on and
+    /// stays as an obstacle).
+    #[arg(long, value_parser = parse_fail)]
+    fail: Option<(usize, u32)>,
+    /// Probability per robot and turn that its observations reach the team a round late.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_prob)]
+    loss_prob: f64,
+}
+
+fn parse_fail(s: &str) -> Result<(usize, u32), String> {
+    let (a, r) = s
+        .split_once('@')
+        .ok_or("expected AGENT@ROUND, such as 0@10")?;
+    let a: usize = a
+        .trim()
+        .parse()
+        .map_err(|_| format!("agent {a:?} is not a number"))?;
+    let r: u32 = r
+        .trim()
+        .parse()
+        .map_err(|_| format!("round {r:?} is not a number"))?;
+    if r == 0 {
+        return Err("rounds count from 1".into());
+    }
+    Ok((a, r))
 }
 
 #[derive(Args, Debug, Clone, Copy)]
@@ -322,7 +359,21 @@ fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
         field: a.params.hedac_field,
         view_range: a.view_range,
         round_limit: None,
+        faults: mazeswarm_sim::sim::Faults {
+            fail: a.faults.fail,
+            loss: a.faults.loss_prob,
+        },
     };
+    if let Some((agent, _)) = a.faults.fail {
+        if agent >= usize::from(a.agents) {
+            anyhow::bail!(
+                "--fail names agent {agent}, but there are {} agents (0..{})",
+                a.agents,
+                a.agents
+            );
+        }
+    }
+
     let animate = a.render && std::io::stdout().is_terminal();
     let mut show = move |round: u32, pic: &str| {
         let mut out = std::io::stdout().lock();
@@ -353,6 +404,15 @@ fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
     println!("coverage         {:.4}", r.coverage);
     println!("efficiency       {:.4}", r.efficiency);
     println!("map quality      {:.4}", r.map_quality);
+    if r.unknown_left > 0 {
+        println!(
+            "unknown left     {} ({} unreachable)",
+            r.unknown_left, r.unreachable_left
+        );
+    }
+    if r.messages_delayed > 0 {
+        println!("messages delayed {}", r.messages_delayed);
+    }
     println!("planning time    {:.6} s", r.planning_s);
     println!(
         "exploration time {:.6} s  (planning / agents x rounds)",
@@ -451,6 +511,18 @@ fn cmd_sweep(a: SweepArgs) -> anyhow::Result<()> {
         seed: a.seed,
         timing: a.timing == "on",
         shard: a.shard,
+        faults: a
+            .fail_rounds
+            .iter()
+            .map(|&r| mazeswarm_sim::sim::Faults {
+                fail: Some((0, r)),
+                loss: 0.0,
+            })
+            .chain(a.loss_probs.iter().map(|&q| mazeswarm_sim::sim::Faults {
+                fail: None,
+                loss: q,
+            }))
+            .collect(),
     };
     let smallest = cfg
         .sizes

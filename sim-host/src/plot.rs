@@ -47,10 +47,10 @@ trait Figure {
 
 fn both(base: &Path, size: (u32, u32), fig: &impl Figure) -> Result<(), String> {
     font()?;
-    let png = base.with_extension("png");
-    let svg = base.with_extension("svg");
-    let tmp_png = base.with_extension("tmp.png");
-    let tmp_svg = base.with_extension("tmp.svg");
+    // Appended, not `with_extension`: stems such as `faults-15-p0.85` contain dots.
+    let with = |ext: &str| std::path::PathBuf::from(format!("{}.{ext}", base.display()));
+    let (png, svg) = (with("png"), with("svg"));
+    let (tmp_png, tmp_svg) = (with("tmp.png"), with("tmp.svg"));
     {
         let root = BitMapBackend::new(&tmp_png, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;

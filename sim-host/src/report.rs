@@ -58,7 +58,7 @@ pub fn report(dir: &Path, cfg: &SweepConfig, rows: &[RunRow], ctx: &Context) -> 
     write_atomic(&p, &csv_bytes(&copeland)?).map_err(io(&p))?;
     let plots = dir.join("plots");
     std::fs::create_dir_all(&plots).map_err(io(&plots))?;
-    let figures = draw(&plots, cfg, &summary, &copeland)?;
+    let figures = draw(&plots, cfg, &summary, &copeland, rows)?;
     let paper = match &ctx.paper {
         Some(p) if p.exists() => Some(stats::read_paper(p)?),
         _ => None,
@@ -110,8 +110,44 @@ fn draw(
     cfg: &SweepConfig,
     sum: &[SummaryRow],
     cop: &[CopelandRow],
+    rows: &[RunRow],
 ) -> Result<Vec<(String, String)>, String> {
     let mut figs = Vec::new();
+    let effects = fault_effects(cfg, rows);
+    if !effects.is_empty() {
+        for &size in &cfg.sizes {
+            for &p in &cfg.obstacle_probs {
+                let panels: Vec<plot::Panel> = cfg
+                    .conditions()
+                    .iter()
+                    .skip(1)
+                    .map(|f| {
+                        let label = f.label();
+                        let lines = cfg
+                            .variants
+                            .iter()
+                            .map(|v| {
+                                let pts = effects
+                                    .iter()
+                                    .filter(|e| {
+                                        e.0 == label && e.1 == *v && e.2.size == size && e.2.p == p
+                                    })
+                                    .map(|e| (e.2.agents as f64, e.4, e.4, e.4))
+                                    .collect();
+                                (label_of(cfg, v), pts)
+                            })
+                            .collect();
+                        (label, lines)
+                    })
+                    .collect();
+                let stem = format!("faults-{size}-p{p}");
+                let title =
+                    format!("Rounds under faults / fault-free rounds, {size}x{size}, p = {p}");
+                plot::lines(&dir.join(&stem), &title, "agents", "rounds ratio", &panels)?;
+                figs.push((title, stem));
+            }
+        }
+    }
     for &size in &cfg.sizes {
         for metric in RANKED {
             let panels: Vec<plot::Panel> = cfg
@@ -396,7 +432,7 @@ fn markdown(
 
     if !figs.is_empty() {
         let _ = writeln!(md, "## Figures\n");
-        for (title, stem) in figs {
+        for (title, stem) in figs.iter().filter(|f| !f.1.starts_with("faults-")) {
             let _ = writeln!(
                 md,
                 "### {title}\n\n![{title}](plots/{stem}.png)\n\n([SVG](plots/{stem}.svg))\n"
@@ -408,7 +444,139 @@ fn markdown(
         paper_section(&mut md, cfg, sum, paper);
     }
     paired_section(&mut md, cfg, rows);
+    fault_section(&mut md, cfg, rows, figs);
     md
+}
+
+/// Per fault setting, variant, p and agents: (completion rate, rounds ratio, cost ratio)
+/// against the fault-free runs of the same scenarios.
+pub fn fault_effects(
+    cfg: &SweepConfig,
+    rows: &[RunRow],
+) -> Vec<(String, Variant, Group, f64, f64, f64)> {
+    let mut out = Vec::new();
+    let key = |r: &RunRow| {
+        (
+            r.method.clone(),
+            r.lambda.map(f64::to_bits),
+            r.size,
+            r.obstacle_prob.to_bits(),
+            r.agents,
+            r.run,
+        )
+    };
+    let base: BTreeMap<_, (u32, u64)> = rows
+        .iter()
+        .filter(|r| r.fault == "none")
+        .map(|r| (key(r), (r.rounds, r.cost)))
+        .collect();
+    for f in cfg.conditions().iter().skip(1) {
+        let label = f.label();
+        for g in cfg.groups() {
+            for v in &cfg.variants {
+                let (mut n, mut done, mut rf, mut rb, mut cf, mut cb) =
+                    (0u32, 0u32, 0.0, 0.0, 0.0, 0.0);
+                for r in rows.iter().filter(|r| {
+                    r.fault == label
+                        && r.method == v.method.name()
+                        && r.lambda == v.lambda
+                        && r.size == g.size
+                        && r.obstacle_prob == g.p
+                        && r.agents == g.agents
+                }) {
+                    let Some(&(br, bc)) = base.get(&key(r)) else {
+                        continue;
+                    };
+                    n += 1;
+                    done += u32::from(r.stopped == "explored");
+                    rf += f64::from(r.rounds);
+                    rb += f64::from(br);
+                    cf += r.cost as f64;
+                    cb += bc as f64;
+                }
+                if n > 0 {
+                    out.push((
+                        label.clone(),
+                        *v,
+                        g,
+                        f64::from(done) / f64::from(n),
+                        rf / rb.max(1.0),
+                        cf / cb.max(1.0),
+                    ));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn fault_section(md: &mut String, cfg: &SweepConfig, rows: &[RunRow], figs: &[(String, String)]) {
+    let effects = fault_effects(cfg, rows);
+    if effects.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "## Faults
+"
+    );
+    let _ = writeln!(
+        md,
+        "Each fault setting ran on the same scenarios as the fault-free runs. `failN@R`: robot N \
+         fails before round R and stays as an obstacle; `lossQ`: with probability Q per robot and \
+         turn its observations reach the team a round late. Each cell: completion rate (runs \
+         ending explored), then mean rounds and mean cost as multiples of the fault-free runs' on \
+         the same scenarios.\n"
+    );
+    for f in cfg.conditions().iter().skip(1) {
+        let label = f.label();
+        for &size in &cfg.sizes {
+            for &p in &cfg.obstacle_probs {
+                let _ = writeln!(md, "**{label}, {size}x{size}, p = {p}**\n");
+                let _ = write!(md, "| method |");
+                for a in &cfg.agents {
+                    let _ = write!(md, " {a} agents |");
+                }
+                let _ = write!(md, "\n|---|");
+                for _ in &cfg.agents {
+                    let _ = write!(md, "---:|");
+                }
+                md.push('\n');
+                for v in &cfg.variants {
+                    let _ = write!(md, "| {} |", label_of(cfg, v));
+                    for &a in &cfg.agents {
+                        match effects.iter().find(|e| {
+                            e.0 == label
+                                && e.1 == *v
+                                && e.2.size == size
+                                && e.2.p == p
+                                && e.2.agents == a
+                        }) {
+                            Some(e) => {
+                                let _ = write!(
+                                    md,
+                                    " {:.0}% · {:.2}x · {:.2}x |",
+                                    100.0 * e.3,
+                                    e.4,
+                                    e.5
+                                );
+                            }
+                            None => md.push_str(" |"),
+                        }
+                    }
+                    md.push('\n');
+                }
+                md.push('\n');
+            }
+        }
+    }
+    for (title, stem) in figs.iter().filter(|f| f.1.starts_with("faults-")) {
+        let _ = writeln!(md, "![{title}](plots/{stem}.png)\n");
+    }
+}
+
+fn label_of(cfg: &SweepConfig, v: &Variant) -> String {
+    label(cfg, v)
 }
 
 fn paper_section(md: &mut String, cfg: &SweepConfig, sum: &[SummaryRow], paper: &[PaperRow]) {

@@ -147,6 +147,40 @@ pub struct MethodSpec {
     pub view_range: u8,
     /// Round limit (`None`: the core's default).
     pub round_limit: Option<u32>,
+    /// Faults to inject.
+    pub faults: Faults,
+}
+
+/// Faults injected into a run (see `mazeswarm_core::faults`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
+pub struct Faults {
+    /// `(agent, round)`: the robot fails before round `round` (1-based) and never acts again.
+    pub fail: Option<(usize, u32)>,
+    /// Probability per robot and turn that its observations reach the team a round late.
+    pub loss: f64,
+}
+
+impl Faults {
+    /// True when nothing is injected.
+    pub fn is_none(&self) -> bool {
+        self.fail.is_none() && self.loss == 0.0
+    }
+
+    /// `none`, `fail0@10`, `loss0.2` or `fail0@10+loss0.2`: the name used in tables.
+    pub fn label(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some((a, r)) = self.fail {
+            parts.push(format!("fail{a}@{r}"));
+        }
+        if self.loss > 0.0 {
+            parts.push(format!("loss{}", self.loss));
+        }
+        if parts.is_empty() {
+            "none".to_owned()
+        } else {
+            parts.join("+")
+        }
+    }
 }
 
 impl MethodSpec {
@@ -158,6 +192,7 @@ impl MethodSpec {
             field: FieldType::F64,
             view_range: s.view_range,
             round_limit: None,
+            faults: Faults::default(),
         }
     }
 }
@@ -211,6 +246,10 @@ pub struct RunResult {
     pub exploration_time_s: f64,
     /// Interior cells still unknown at the end.
     pub unknown_left: usize,
+    /// Interior cells still unknown that no working agent can reach.
+    pub unreachable_left: usize,
+    /// Observations the lossy link delayed by a round.
+    pub messages_delayed: u64,
     /// Checksum of the whole trace (core's `TraceHash`), as the firmware reports it.
     pub trace_checksum: String,
     /// `trace[r]` = positions after round `r + 1`.
@@ -318,7 +357,7 @@ fn simulate_in<const C: usize, const A: usize>(
     let lambda = p.lambda_for(spec.kind);
     macro_rules! go {
         ($m:expr) => {
-            drive::<C, A, _>(grid, &cells, $m, config, record)
+            drive::<C, A, _>(grid, &cells, $m, config, &spec.faults, p.seed, record)
         };
     }
     match (spec.kind, spec.field) {
@@ -340,15 +379,29 @@ fn simulate_in<const C: usize, const A: usize>(
     }
 }
 
+#[allow(clippy::too_many_arguments, reason = "the run's parts, passed once")]
 fn drive<const C: usize, const A: usize, M: Method<C, A>>(
     mut grid: Grid<C>,
     starts: &[Cell],
     method: M,
     config: Config,
+    faults: &Faults,
+    seed: u64,
     mut record: Record<'_>,
 ) -> Result<RunResult, SimError> {
     let mut ex: Box<Explorer<C, A, M>> = Box::new(Explorer::new(&grid, starts, method, config)?);
-    let dims = grid.dims();
+    if let Some((agent, _)) = faults.fail {
+        if agent >= starts.len() {
+            return Err(SimError::Setup(SetupError::StartOutside { agent }));
+        }
+    }
+    let truth = grid.clone();
+    let mut grid = mazeswarm_core::faults::LossyLink::new(
+        &mut grid,
+        faults.loss,
+        Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x6c6f_7373_6c69_6e6b),
+    );
+    let dims = truth.dims();
     let coords = |cs: &[Cell]| -> Vec<[usize; 2]> {
         cs.iter().map(|&c| [dims.row(c), dims.col(c)]).collect()
     };
@@ -364,9 +417,14 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         g.push(coords(ex.team().goals()));
     }
     if let Some(cb) = record.on_round.as_mut() {
-        cb(0, &render(&ex, &grid));
+        cb(0, &render(&ex, &truth));
     }
     let stop = loop {
+        if let Some((agent, round)) = faults.fail {
+            if !ex.in_round() && ex.rounds() + 1 >= round {
+                ex.fail_agent(agent);
+            }
+        }
         let before = ex.rounds();
         let t = Instant::now();
         let Ok(done) = ex.step_round(&mut grid);
@@ -380,14 +438,15 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
                 g.push(coords(ex.team().goals()));
             }
             if let Some(cb) = record.on_round.as_mut() {
-                cb(ex.rounds(), &render(&ex, &grid));
+                cb(ex.rounds(), &render(&ex, &truth));
             }
         }
         if let Some(r) = done {
             break r;
         }
     };
-    let m = Metrics::of(&ex, &grid);
+    let messages_delayed = grid.lost();
+    let m = Metrics::of(&ex, &truth);
     let agents = starts.len();
     Ok(RunResult {
         method: ex.kind().name(),
@@ -402,6 +461,8 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         planning_s: planning,
         exploration_time_s: mazeswarm_core::metrics::exploration_time(planning, agents, m.rounds),
         unknown_left: ex.map().unknown_count(),
+        unreachable_left: ex.unreachable_unknown(),
+        messages_delayed,
         trace_checksum: format!("{:#018x}", hash.value()),
         trace,
         goals,

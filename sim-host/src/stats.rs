@@ -132,7 +132,8 @@ pub struct SummaryRow {
 }
 
 fn matches(r: &RunRow, v: &Variant, g: &Group) -> bool {
-    r.method == v.method.name()
+    r.fault == "none"
+        && r.method == v.method.name()
         && r.lambda == v.lambda
         && r.size == g.size
         && r.obstacle_prob == g.p

@@ -12,7 +12,7 @@ use mazeswarm_core::methods::Params;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::sim::{FieldType, Maze, MethodSpec, Record, simulate};
+use crate::sim::{Faults, FieldType, Maze, MethodSpec, Record, simulate};
 
 /// A method with its lambda: one line of every table and plot.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -69,6 +69,9 @@ pub struct SweepConfig {
     pub timing: bool,
     /// `(k, n)`: this output holds shard k of n (1-based), if sharded.
     pub shard: Option<(u32, u32)>,
+    /// Fault settings run besides the fault-free one, on the same scenarios.
+    #[serde(default)]
+    pub faults: Vec<Faults>,
 }
 
 impl SweepConfig {
@@ -91,7 +94,15 @@ impl SweepConfig {
             seed: 1,
             timing: true,
             shard: None,
+            faults: Vec::new(),
         }
+    }
+
+    /// The fault conditions, the fault-free one first.
+    pub fn conditions(&self) -> Vec<Faults> {
+        let mut c = vec![Faults::default()];
+        c.extend(self.faults.iter().copied().filter(|f| !f.is_none()));
+        c
     }
 
     /// True when several variants share a method (a lambda sweep).
@@ -128,7 +139,10 @@ impl SweepConfig {
 
     /// Number of explorations.
     pub fn len(&self) -> usize {
-        self.groups().len() * self.variants.len() * self.run_indices().len()
+        self.groups().len()
+            * self.conditions().len()
+            * self.variants.len()
+            * self.run_indices().len()
     }
 
     /// True if there is nothing to run.
@@ -199,6 +213,10 @@ pub struct RunRow {
     pub coverage: f64,
     /// Stop reason.
     pub stopped: String,
+    /// Fault setting (`none`, `fail0@10`, `loss0.2`).
+    pub fault: String,
+    /// Unknown cells no working agent could reach at the end.
+    pub unreachable_left: usize,
     /// Measured planning time of the whole run (blank with `--timing off`).
     pub planning_s: Option<f64>,
     /// Exploration time as the paper computes it (blank with `--timing off`).
@@ -231,13 +249,16 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                 .map_err(|e| format!("size {} p {} agents {}: {e}", g.size, g.p, g.agents))
         })
         .collect::<Result<_, _>>()?;
+    let conditions = cfg.conditions();
+    let n_vars = cfg.variants.len();
     let jobs: Vec<(usize, usize)> = (0..scenarios.len())
-        .flat_map(|i| (0..cfg.variants.len()).map(move |v| (i, v)))
+        .flat_map(|i| (0..conditions.len() * n_vars).map(move |v| (i, v)))
         .collect();
     let mut rows: Vec<(usize, usize, RunRow)> = jobs
         .par_iter()
-        .map(|&(i, v)| {
+        .map(|&(i, cv)| {
             let (g, r, seed, maze, starts) = &scenarios[i];
+            let (faults, v) = (conditions[cv / n_vars], cv % n_vars);
             let var = cfg.variants[v];
             let spec = MethodSpec {
                 kind: var.method,
@@ -249,13 +270,14 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                 field: FieldType::F64,
                 view_range: cfg.view_range,
                 round_limit: None,
+                faults,
             };
             let res =
                 simulate(maze, starts, &spec, Record::default()).map_err(|e| e.to_string())?;
             progress();
             Ok((
                 i,
-                v,
+                cv,
                 RunRow {
                     method: var.method.name().to_owned(),
                     lambda: var.lambda,
@@ -270,13 +292,15 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                     map_quality: res.map_quality,
                     coverage: res.coverage,
                     stopped: res.stopped.to_owned(),
+                    fault: faults.label(),
+                    unreachable_left: res.unreachable_left,
                     planning_s: cfg.timing.then_some(res.planning_s),
                     exploration_time_s: cfg.timing.then_some(res.exploration_time_s),
                 },
             ))
         })
         .collect::<Result<_, SweepError>>()?;
-    // Group by group, then variant, then run: the order of the tables.
+    // Group by group, then fault condition and variant, then run: the order of the tables.
     let n_runs = runs.len();
     rows.sort_by_key(|&(i, v, _)| (i / n_runs, v, i % n_runs));
     Ok(rows.into_iter().map(|(_, _, r)| r).collect())
@@ -285,7 +309,12 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
 /// Sorts rows into the canonical order of `cfg` (group, variant, run).
 pub fn sort_rows(cfg: &SweepConfig, rows: &mut [RunRow]) {
     let groups = cfg.groups();
+    let conditions: Vec<String> = cfg.conditions().iter().map(Faults::label).collect();
     let key = |r: &RunRow| {
+        let f = conditions
+            .iter()
+            .position(|c| *c == r.fault)
+            .unwrap_or(usize::MAX);
         let g = groups
             .iter()
             .position(|g| g.size == r.size && g.p == r.obstacle_prob && g.agents == r.agents)
@@ -295,7 +324,7 @@ pub fn sort_rows(cfg: &SweepConfig, rows: &mut [RunRow]) {
             .iter()
             .position(|v| v.method.name() == r.method && v.lambda == r.lambda)
             .unwrap_or(usize::MAX);
-        (g, v, r.run)
+        (g, f, v, r.run)
     };
     rows.sort_by_key(key);
 }
@@ -375,6 +404,7 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(SweepConfig, Vec<RunRow>), SweepError>
             r.obstacle_prob.to_bits(),
             r.agents,
             r.run,
+            r.fault.clone(),
         );
         if !seen.insert(key) {
             return Err(format!(

@@ -1,6 +1,8 @@
 //! Shared helpers of the workspace-level tests: where the shared reference data lives, and a
 //! plain, obviously-correct model of the planner's searches to check it against.
 
+pub mod arbitrary;
+
 use std::collections::VecDeque;
 use std::path::PathBuf;
 

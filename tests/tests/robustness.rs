@@ -1,0 +1,163 @@
+//! The fuzz targets' invariants on stable, as properties: arbitrary byte strings as scenario
+//! files, and arbitrary maps, starts, parameters and faults driven through the stepping API
+//! for every method. Plus the fault model's promises, pinned on hand-made maps.
+
+use mazeswarm_core::faults::LossyLink;
+use mazeswarm_core::grid::Grid;
+use mazeswarm_core::methods::{AnyMethod, CuNew, Hedac, Nf, Params};
+use mazeswarm_core::{Config, Explorer, MethodKind, StopReason};
+use mazeswarm_sim::Scenario;
+use mazeswarm_tests::arbitrary::{Case, Checked, run_checked};
+use proptest::prelude::*;
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+const VALID: &str = r########"{"name":"v","method":"cu_new","params":{"view_range":2,"lambda":0.2},"maze":["#######","#.....#","#.###.#","#.....#","#######"],"starts":[[1,1],[3,5]]}"########;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// Any bytes as a scenario file: an error value or a scenario, never a panic.
+    #[test]
+    fn scenario_bytes_never_panic(data in proptest::collection::vec(any::<u8>(), 0..300)) {
+        let text = String::from_utf8_lossy(&data);
+        let _ = Scenario::from_json(&text, "fuzz");
+    }
+
+    /// A valid scenario with one byte changed or one cut: still an error or a scenario, and a
+    /// scenario replays.
+    #[test]
+    fn mutated_scenarios_never_panic(at in 0usize..VALID.len(), byte in any::<u8>(), cut in any::<bool>()) {
+        let mut bytes = VALID.as_bytes().to_vec();
+        if cut { bytes.truncate(at) } else { bytes[at] = byte }
+        let text = String::from_utf8_lossy(&bytes);
+        if let Ok(s) = Scenario::from_json(&text, "fuzz") {
+            let _ = mazeswarm_sim::replay(&s);
+        }
+    }
+
+    /// Arbitrary maps, starts, methods, parameters and faults: the invariants hold at every
+    /// step and every run ends with a true stop reason.
+    #[test]
+    fn arbitrary_runs_keep_the_invariants(data in proptest::collection::vec(any::<u8>(), 0..200)) {
+        let case = Case::from_bytes(&data);
+        if let Err(e) = run_checked(&case) {
+            return Err(TestCaseError::fail(format!("{e}: {case:?}")));
+        }
+    }
+}
+
+#[test]
+fn the_arbitrary_cases_do_run() {
+    // Most generated cases must get past setup, or the property above checks little.
+    let mut ran = 0;
+    for seed in 0u32..300 {
+        let data: Vec<u8> = (0..120u32)
+            .map(|i| (seed.wrapping_mul(2_654_435_761) ^ i.wrapping_mul(40_503)) as u8)
+            .collect();
+        if let Ok(Checked::Ended(..)) = run_checked(&Case::from_bytes(&data)) {
+            ran += 1;
+        }
+    }
+    assert!(ran > 150, "only {ran} of 300 cases ran");
+}
+
+fn grid(text: &str) -> Grid<256> {
+    Grid::from_ascii(text).unwrap()
+}
+
+/// HEDAC never ends on a map with an unreachable pocket in the published code; here it ends
+/// as `round_limit` once everything reachable is known, reporting the pocket.
+#[test]
+fn hedac_with_a_pocket_ends_and_reports_it() {
+    let mut g = grid("#########\n#.......#\n#.#####.#\n#.#...#.#\n#.#####.#\n#.......#\n#########");
+    let d = g.dims();
+    let starts = [d.cell(5, 1).unwrap()];
+    let mut ex: Explorer<256, 2, Hedac<f64, 256>> =
+        Explorer::new(&g, &starts, Hedac::new(10.0, 100), Config::default()).unwrap();
+    let Ok(r) = ex.run(&mut g);
+    assert_eq!(r, StopReason::RoundLimit);
+    assert!(ex.rounds() < 200, "{} rounds", ex.rounds());
+    assert_eq!(ex.unreachable_unknown(), 3);
+    assert_eq!(ex.map().unknown_count(), 3);
+}
+
+/// A robot that fails stays as an obstacle; the others explore everything they can reach.
+#[test]
+fn a_failed_robot_is_an_obstacle_and_the_rest_explore() {
+    let text = "###########\n#.........#\n#.###.###.#\n#.........#\n###########";
+    for kind in MethodKind::ALL {
+        let mut g = grid(text);
+        let d = g.dims();
+        let starts = [d.cell(1, 1).unwrap(), d.cell(3, 9).unwrap()];
+        let m = AnyMethod::<256, 2, _>::new(
+            kind,
+            &Params::default(),
+            Xoshiro256PlusPlus::seed_from_u64(1),
+        )
+        .unwrap();
+        let mut ex: Explorer<256, 2, _> = Explorer::new(&g, &starts, m, Config::default()).unwrap();
+        let Ok(()) = ex.begin(&mut g);
+        assert!(ex.fail_agent(1));
+        assert!(!ex.fail_agent(1), "already failed");
+        let Ok(r) = ex.run(&mut g);
+        assert_eq!(
+            ex.positions()[1],
+            starts[1],
+            "{kind}: the failed robot moved"
+        );
+        assert_eq!(r, StopReason::Explored, "{kind}");
+    }
+}
+
+/// cu_new does not reserve a failed robot's goal: with one unknown cell per working robot,
+/// the survivor may take the cell the failed one was heading for.
+#[test]
+fn cu_new_releases_a_failed_robots_goal() {
+    let mut g = grid("#########\n#.......#\n#########");
+    let d = g.dims();
+    let starts = [d.cell(1, 1).unwrap(), d.cell(1, 7).unwrap()];
+    let mut ex: Explorer<256, 2, CuNew> =
+        Explorer::new(&g, &starts, CuNew::default(), Config::default()).unwrap();
+    let Ok(()) = ex.begin(&mut g);
+    ex.fail_agent(1);
+    assert_eq!(
+        ex.team().goals()[1],
+        starts[1],
+        "a failed robot's goal is its own cell"
+    );
+    let Ok(r) = ex.run(&mut g);
+    assert_eq!(r, StopReason::Explored);
+}
+
+/// With a lossy link the team still explores everything, never moves into a cell it does not
+/// know to be free, and pays for the delays in rounds.
+#[test]
+fn lost_messages_delay_but_do_not_break_exploration() {
+    let text = "#############\n#...........#\n#.#.#.#.#.#.#\n#...........#\n#.#.#.#.#.#.#\n#...........#\n#############";
+    let base = {
+        let mut g = grid(text);
+        let d = g.dims();
+        let mut ex: Explorer<256, 2, Nf> =
+            Explorer::new(&g, &[d.cell(1, 1).unwrap()], Nf, Config::default()).unwrap();
+        let Ok(r) = ex.run(&mut g);
+        assert_eq!(r, StopReason::Explored);
+        ex.rounds()
+    };
+    let mut slower = 0;
+    for seed in 0..20 {
+        let g = grid(text);
+        let d = g.dims();
+        let mut ex: Explorer<256, 2, Nf> =
+            Explorer::new(&g, &[d.cell(1, 1).unwrap()], Nf, Config::default()).unwrap();
+        let mut link = LossyLink::new(g, 0.5, Xoshiro256PlusPlus::seed_from_u64(seed));
+        let Ok(r) = ex.run(&mut link);
+        assert_eq!(r, StopReason::Explored, "seed {seed}");
+        assert!(link.lost() > 0);
+        slower += usize::from(ex.rounds() > base);
+    }
+    assert!(
+        slower > 10,
+        "losses should usually cost rounds ({slower} of 20)"
+    );
+}
