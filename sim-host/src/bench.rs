@@ -305,3 +305,55 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
     }
     Ok(md)
 }
+
+/// Time per agent step of every method against the number of cells: `runs` generated mazes
+/// per size (obstacle probability `p`, `agents` agents). Returns the Markdown table and the
+/// points `(method, cells, seconds per agent step)`.
+pub fn scaling(
+    sizes: &[usize],
+    agents: usize,
+    p: f64,
+    runs: u32,
+) -> Result<(String, Vec<(String, f64, f64)>), String> {
+    let mut md = format!(
+        "| method |{}\n|---|{}\n",
+        sizes
+            .iter()
+            .map(|&s| {
+                let g = mazeswarm_core::maze::generated_side(s);
+                format!(" {g}x{g} ({} cells) |", g * g)
+            })
+            .collect::<String>(),
+        "---:|".repeat(sizes.len())
+    );
+    let mut points = Vec::new();
+    for m in MethodKind::ALL {
+        let mut line = format!("| {m} |");
+        for &size in sizes {
+            let spec = MethodSpec {
+                kind: m,
+                params: Params::default(),
+                field: FieldType::F64,
+                view_range: 2,
+                round_limit: None,
+                faults: Default::default(),
+            };
+            let (mut steps, mut secs, mut cells) = (0u64, 0.0, 0usize);
+            for run in 0..runs {
+                let (maze, starts) = Maze::generate(size, p, agents, 0x5ca1_0000 + u64::from(run))
+                    .map_err(|e| e.to_string())?;
+                cells = maze.rows * maze.cols;
+                let t = Instant::now();
+                let r = simulate(&maze, &starts, &spec, Record::default())
+                    .map_err(|e| e.to_string())?;
+                secs += t.elapsed().as_secs_f64();
+                steps += u64::from(r.rounds) * agents as u64;
+            }
+            let per_step = secs / steps.max(1) as f64;
+            points.push((m.name().to_owned(), cells as f64, per_step));
+            let _ = write!(line, " {:.2} µs |", per_step * 1e6);
+        }
+        let _ = writeln!(md, "{line}");
+    }
+    Ok((md, points))
+}

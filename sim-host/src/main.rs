@@ -148,6 +148,25 @@ enum BenchCommand {
         #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
         runs: u32,
     },
+    /// Time per agent step of every method against the number of cells (large maps), as a
+    /// table on stdout and a log-log plot.
+    Scaling {
+        /// Maze sides (5..=255).
+        #[arg(long, value_delimiter = ',', default_value = "15,31,63,127,255", value_parser = clap::value_parser!(u16).range(5..=255))]
+        sizes: Vec<u16>,
+        /// Agents (1..=64).
+        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u16).range(1..=64))]
+        agents: u16,
+        /// Obstacle probability.
+        #[arg(long, default_value_t = 0.85, value_parser = parse_prob)]
+        obstacle_prob: f64,
+        /// Generated mazes per method and size.
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: u32,
+        /// Where to write the plot (PNG and SVG; the extension is added).
+        #[arg(long, default_value = "out/scaling")]
+        plot: PathBuf,
+    },
     /// How often HEDAC with an f32 or 16.16 fixed-point field reproduces the f64 decisions,
     /// on the hedac goldens and generated 15x15 mazes.
     HedacField {
@@ -329,6 +348,40 @@ fn main() -> ExitCode {
             } => mazeswarm_sim::bench::report(&goldens, repeats, runs),
             BenchCommand::HedacField { goldens, runs } => {
                 mazeswarm_sim::bench::hedac_fields(&goldens, runs)
+            }
+            BenchCommand::Scaling {
+                sizes,
+                agents,
+                obstacle_prob,
+                runs,
+                plot,
+            } => {
+                let sizes: Vec<usize> = sizes.iter().map(|&s| usize::from(s)).collect();
+                mazeswarm_sim::bench::scaling(&sizes, agents.into(), obstacle_prob, runs).and_then(
+                    |(md, pts)| {
+                        let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+                        for (m, cells, s) in pts {
+                            match lines.iter_mut().find(|l| l.0 == m) {
+                                Some(l) => l.1.push((cells, s * 1e6)),
+                                None => lines.push((m, vec![(cells, s * 1e6)])),
+                            }
+                        }
+                        if let Some(dir) = plot.parent() {
+                            std::fs::create_dir_all(dir)
+                                .map_err(|e| format!("{}: {e}", dir.display()))?;
+                        }
+                        let title =
+                            format!("Time per agent step, {agents} agents, p = {obstacle_prob}");
+                        mazeswarm_sim::plot::loglog(
+                            &plot,
+                            &title,
+                            "cells",
+                            "µs per agent step",
+                            &lines,
+                        )?;
+                        Ok(md)
+                    },
+                )
             }
         }
         .map(|md| print!("{md}"))

@@ -265,12 +265,15 @@ pub struct RunResult {
 pub enum SimError {
     /// Invalid setup.
     Setup(SetupError),
+    /// The worker thread for a large planner could not be started.
+    Thread(String),
 }
 
 impl std::fmt::Display for SimError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             SimError::Setup(e) => e.fmt(f),
+            SimError::Thread(e) => write!(f, "cannot start a thread for a large planner: {e}"),
         }
     }
 }
@@ -302,24 +305,14 @@ pub fn simulate(
     if cells <= 1024 && agents <= 16 {
         simulate_in::<1024, 16>(maze, starts, spec, record)
     } else if cells <= 4096 {
-        simulate_in::<4096, { MAX_AGENTS }>(maze, starts, spec, record)
+        // Planners of the larger tiers take up to several MiB (cu_bso's table, HEDAC's
+        // field): build them on a thread with room for them.
+        on_big_stack(64 << 20, || {
+            simulate_in::<4096, { MAX_AGENTS }>(maze, starts, spec, record)
+        })
     } else if maze.rows <= MAX_SIDE && maze.cols <= MAX_SIDE {
-        // The largest tier's planner is several MiB: build it on a thread with room for it.
-        std::thread::scope(|s| {
-            std::thread::Builder::new()
-                .stack_size(512 << 20)
-                .spawn_scoped(s, || {
-                    simulate_in::<65025, { MAX_AGENTS }>(maze, starts, spec, record)
-                })
-                .map_err(|_| {
-                    SimError::Setup(SetupError::MazeTooLarge {
-                        rows: maze.rows,
-                        cols: maze.cols,
-                        capacity: 0,
-                    })
-                })?
-                .join()
-                .unwrap_or_else(|e| std::panic::resume_unwind(e))
+        on_big_stack(512 << 20, || {
+            simulate_in::<65025, { MAX_AGENTS }>(maze, starts, spec, record)
         })
     } else {
         Err(SetupError::MazeTooLarge {
@@ -329,6 +322,21 @@ pub fn simulate(
         }
         .into())
     }
+}
+
+fn on_big_stack<T: Send>(
+    bytes: usize,
+    f: impl FnOnce() -> Result<T, SimError> + Send,
+) -> Result<T, SimError> {
+    std::thread::scope(|s| {
+        match std::thread::Builder::new()
+            .stack_size(bytes)
+            .spawn_scoped(s, f)
+        {
+            Ok(h) => h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)),
+            Err(e) => Err(SimError::Thread(e.to_string())),
+        }
+    })
 }
 
 fn simulate_in<const C: usize, const A: usize>(

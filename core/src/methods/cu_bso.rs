@@ -4,6 +4,8 @@
 //! closer, ties broken by its own smallest finite distance. Distances ignore agents; one
 //! breadth-first search per agent fills a table. Path: rule SNEW on the planning grid.
 
+use heapless::Vec;
+
 use crate::grid::Cell;
 use crate::methods::{Method, MethodKind, goal_step};
 use crate::search::{Bfs, Blocking, INF, PathRule};
@@ -27,6 +29,49 @@ impl<const CELLS: usize, const AGENTS: usize> CuBso<CELLS, AGENTS> {
     pub const fn new() -> Self {
         CuBso {
             table: [[INF; CELLS]; AGENTS],
+        }
+    }
+}
+
+/// One agent's running choice over the unknown cells.
+#[derive(Clone, Copy, Debug)]
+struct Best {
+    min_p: usize,
+    count: usize,
+    first: Option<Cell>,
+    cheapest: Option<Cell>,
+    cheapest_cost: u16,
+}
+
+impl Default for Best {
+    fn default() -> Self {
+        Best {
+            min_p: usize::MAX,
+            count: 0,
+            first: None,
+            cheapest: None,
+            cheapest_cost: INF,
+        }
+    }
+}
+
+impl Best {
+    /// Cell `c` with `P = p` and cost `cost` for this agent.
+    fn see(&mut self, p: usize, cost: u16, c: Cell) {
+        if p < self.min_p {
+            *self = Best {
+                min_p: p,
+                count: 1,
+                first: Some(c),
+                cheapest: (cost < INF).then_some(c),
+                cheapest_cost: cost,
+            };
+        } else if p == self.min_p {
+            self.count += 1;
+            if cost < self.cheapest_cost {
+                self.cheapest = Some(c);
+                self.cheapest_cost = cost;
+            }
         }
     }
 }
@@ -56,43 +101,34 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuBso<CE
         let n = team.len();
         fill_table(team, bfs, &mut self.table);
         let table = &self.table[..n];
+        // One pass over the unknown cells in row-major order. For each cell, P of every
+        // active agent is its rank among the agents' costs (how many are strictly closer),
+        // O(A log A) per cell; each agent keeps its running minimum of P, how many cells
+        // reach it, the first of them, and the first with the smallest finite cost.
+        let mut best: Vec<Best, AGENTS> = (0..n).map(|_| Best::default()).collect();
+        let mut costs: Vec<(u16, u16), AGENTS> = Vec::new();
+        for c in team.map().unknown_cells() {
+            let j = c.index();
+            costs.clear();
+            for k in team.active_agents() {
+                // At most AGENTS entries: the push cannot fail.
+                let _ = costs.push((table[k][j], k as u16));
+            }
+            costs.sort_unstable();
+            let mut rank = 0;
+            for (pos, &(cost, k)) in costs.iter().enumerate() {
+                if pos > 0 && costs[pos - 1].0 < cost {
+                    rank = pos;
+                }
+                best[usize::from(k)].see(rank, cost, c);
+            }
+        }
         for i in 0..n {
             if !team.is_active(i) {
                 continue;
             }
-            let p = |j: usize| -> usize {
-                let own = table[i][j];
-                table
-                    .iter()
-                    .enumerate()
-                    .filter(|&(k, row)| k != i && team.is_active(k) && row[j] < own)
-                    .count()
-            };
-            let mut min_p = usize::MAX;
-            let mut count = 0;
-            let mut first = None;
-            for c in team.map().unknown_cells() {
-                let pj = p(c.index());
-                if pj < min_p {
-                    (min_p, count, first) = (pj, 1, Some(c));
-                } else if pj == min_p {
-                    count += 1;
-                }
-            }
-            let goal = if count == 1 {
-                first
-            } else {
-                let mut best = INF;
-                let mut goal = None;
-                for c in team.map().unknown_cells() {
-                    let cost = table[i][c.index()];
-                    if cost < best && p(c.index()) == min_p {
-                        best = cost;
-                        goal = Some(c);
-                    }
-                }
-                goal
-            };
+            let b = &best[i];
+            let goal = if b.count == 1 { b.first } else { b.cheapest };
             if let Some(g) = goal {
                 team.set_goal(i, g);
             }
