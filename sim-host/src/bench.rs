@@ -306,6 +306,9 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
     Ok(md)
 }
 
+/// One point of the scaling benchmark: method, cells, seconds per agent step.
+pub type ScalingPoint = (String, f64, f64);
+
 /// Time per agent step of every method against the number of cells: `runs` generated mazes
 /// per size (obstacle probability `p`, `agents` agents). Returns the Markdown table and the
 /// points `(method, cells, seconds per agent step)`.
@@ -314,7 +317,7 @@ pub fn scaling(
     agents: usize,
     p: f64,
     runs: u32,
-) -> Result<(String, Vec<(String, f64, f64)>), String> {
+) -> Result<(String, Vec<ScalingPoint>), String> {
     let mut md = format!(
         "| method |{}\n|---|{}\n",
         sizes
