@@ -258,6 +258,11 @@ fn draw(
     Ok(figs)
 }
 
+/// `a, b, c`.
+fn join<T: std::fmt::Display>(xs: impl Iterator<Item = T>) -> String {
+    xs.map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
+}
+
 fn fmt_num(x: f64) -> String {
     if x == 0.0 {
         "0".into()
@@ -299,30 +304,14 @@ fn markdown(
     let _ = writeln!(
         md,
         "| maze sizes | {} |",
-        cfg.sizes
-            .iter()
-            .map(|s| format!("{s}x{s}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        join(cfg.sizes.iter().map(|s| format!("{s}x{s}")))
     );
     let _ = writeln!(
         md,
         "| obstacle probabilities | {} |",
-        cfg.obstacle_probs
-            .iter()
-            .map(f64::to_string)
-            .collect::<Vec<_>>()
-            .join(", ")
+        join(cfg.obstacle_probs.iter())
     );
-    let _ = writeln!(
-        md,
-        "| agents | {} |",
-        cfg.agents
-            .iter()
-            .map(usize::to_string)
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    let _ = writeln!(md, "| agents | {} |", join(cfg.agents.iter()));
     let _ = writeln!(
         md,
         "| runs per group | {} (paired: run i of a group is the same maze and starts for every method) |",

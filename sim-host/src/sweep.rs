@@ -184,6 +184,10 @@ pub fn maze_seed(seed: u64, group: &Group, run: u32) -> u64 {
     h
 }
 
+fn no_fault() -> String {
+    "none".to_owned()
+}
+
 /// One row of `runs.csv`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunRow {
@@ -214,8 +218,10 @@ pub struct RunRow {
     /// Stop reason.
     pub stopped: String,
     /// Fault setting (`none`, `fail0@10`, `loss0.2`).
+    #[serde(default = "no_fault")]
     pub fault: String,
     /// Unknown cells no working agent could reach at the end.
+    #[serde(default)]
     pub unreachable_left: usize,
     /// Measured planning time of the whole run (blank with `--timing off`).
     pub planning_s: Option<f64>,
