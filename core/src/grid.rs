@@ -404,10 +404,10 @@ impl<const CELLS: usize> Grid<CELLS> {
         self.dims
     }
 
-    /// The terrain of a cell.
+    /// The terrain of a cell (wall for a cell outside the grid's capacity).
     #[inline]
     pub fn terrain(&self, c: Cell) -> Terrain {
-        self.cells[c.index()]
+        self.cells.get(c.index()).copied().unwrap_or(Terrain::Wall)
     }
 
     /// True if `c` is free.
@@ -416,9 +416,11 @@ impl<const CELLS: usize> Grid<CELLS> {
         self.terrain(c) == Terrain::Free
     }
 
-    /// Sets the terrain of a cell.
+    /// Sets the terrain of a cell (a cell outside the capacity is ignored).
     pub fn set(&mut self, c: Cell, t: Terrain) {
-        self.cells[c.index()] = t;
+        if let Some(cell) = self.cells.get_mut(c.index()) {
+            *cell = t;
+        }
     }
 
     /// Number of free cells.

@@ -72,10 +72,16 @@ impl<const CELLS: usize> KnownMap<CELLS> {
         self.dims
     }
 
+    /// The flags of `c`; a cell outside the capacity reads as a known wall.
+    #[inline]
+    fn flags(&self, c: Cell) -> u8 {
+        self.cells.get(c.index()).copied().unwrap_or(KNOWN | WALL)
+    }
+
     /// What is known of `c`.
     #[inline]
     pub fn knowledge(&self, c: Cell) -> Knowledge {
-        let b = self.cells[c.index()];
+        let b = self.flags(c);
         if b & KNOWN == 0 {
             Knowledge::Unknown
         } else if b & WALL != 0 {
@@ -88,33 +94,36 @@ impl<const CELLS: usize> KnownMap<CELLS> {
     /// True if `c` is not known yet.
     #[inline]
     pub fn is_unknown(&self, c: Cell) -> bool {
-        self.cells[c.index()] & KNOWN == 0
+        self.flags(c) & KNOWN == 0
     }
 
     /// True if `c` is known to be a wall.
     #[inline]
     pub fn is_wall(&self, c: Cell) -> bool {
-        self.cells[c.index()] & WALL != 0
+        self.flags(c) & WALL != 0
     }
 
     /// True if an agent stands on `c`.
     #[inline]
     pub fn is_occupied(&self, c: Cell) -> bool {
-        self.cells[c.index()] & AGENT != 0
+        self.flags(c) & AGENT != 0
     }
 
     /// True if a search may enter `c`: not a known wall, and, if `agents_block`, not occupied.
     #[inline]
     pub fn is_passable(&self, c: Cell, agents_block: bool) -> bool {
-        let b = self.cells[c.index()];
+        let b = self.flags(c);
         let mask = if agents_block { WALL | AGENT } else { WALL };
         b & mask == 0
     }
 
-    /// Records the true terrain of `c`. Returns true if the cell was unknown before.
+    /// Records the true terrain of `c`. Returns true if the cell was unknown before (false,
+    /// and nothing recorded, for a cell outside the capacity).
     #[inline]
     pub fn learn(&mut self, c: Cell, t: Terrain) -> bool {
-        let b = &mut self.cells[c.index()];
+        let Some(b) = self.cells.get_mut(c.index()) else {
+            return false;
+        };
         let was_unknown = *b & KNOWN == 0;
         *b = (*b & AGENT) | KNOWN | if t == Terrain::Wall { WALL } else { 0 };
         if was_unknown && !self.dims.is_ring(c) {
@@ -123,10 +132,12 @@ impl<const CELLS: usize> KnownMap<CELLS> {
         was_unknown
     }
 
-    /// Marks or clears an agent on `c`.
+    /// Marks or clears an agent on `c` (a cell outside the capacity is ignored).
     #[inline]
     pub fn set_occupied(&mut self, c: Cell, occupied: bool) {
-        let b = &mut self.cells[c.index()];
+        let Some(b) = self.cells.get_mut(c.index()) else {
+            return;
+        };
         if occupied {
             *b |= AGENT;
         } else {
@@ -217,6 +228,20 @@ mod tests {
         assert_eq!(m.knowledge(c), Knowledge::Free);
         assert!(m.is_occupied(c));
         assert_eq!(m.unknown_cells().count(), 5);
+    }
+
+    #[test]
+    fn a_cell_of_another_grid_never_panics() {
+        let mut m: KnownMap<16> = KnownMap::new(Dims::new(4, 4).unwrap()).unwrap();
+        let far = Dims::new(20, 20).unwrap().cell(19, 19).unwrap();
+        assert_eq!(m.knowledge(far), Knowledge::Wall);
+        assert!(!m.is_passable(far, false));
+        assert!(!m.learn(far, Terrain::Free));
+        m.set_occupied(far, true);
+        assert_eq!(m.unknown_count(), 4);
+        let mut g: Grid<16> = Grid::new(Dims::new(4, 4).unwrap()).unwrap();
+        g.set(far, Terrain::Free);
+        assert_eq!(g.terrain(far), Terrain::Wall);
     }
 
     #[test]

@@ -44,9 +44,9 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
         &self.pos
     }
 
-    /// Position of one agent.
+    /// Position of one agent (cell 0 for an agent the team does not have).
     pub fn position(&self, agent: AgentId) -> Cell {
-        self.pos[agent]
+        self.pos.get(agent).copied().unwrap_or_default()
     }
 
     /// Every agent's goal (for methods without goals: the positions they started from).
@@ -54,9 +54,11 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
         &self.goals
     }
 
-    /// Sets an agent's goal.
+    /// Sets an agent's goal (ignored for an agent the team does not have).
     pub fn set_goal(&mut self, agent: AgentId, goal: Cell) {
-        self.goals[agent] = goal;
+        if let Some(g) = self.goals.get_mut(agent) {
+            *g = goal;
+        }
     }
 
     /// True while `agent` works; a failed robot stays where it is as an obstacle, does not
@@ -83,7 +85,11 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
     /// True when `agent` should keep its goal in a non-initial assignment: the goal is still
     /// unknown (SPEC section 5).
     pub fn keeps_goal(&self, agent: AgentId, initial: bool) -> bool {
-        !initial && self.map.is_unknown(self.goals[agent])
+        !initial
+            && self
+                .goals
+                .get(agent)
+                .is_some_and(|&g| self.map.is_unknown(g))
     }
 
     /// The agents an assignment gives goals to, in order: the active ones, except those that
