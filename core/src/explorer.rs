@@ -123,6 +123,68 @@ pub enum Step {
     Finished(StopReason),
 }
 
+/// Brent's cycle detection over the team's state at the end of each round while the map does
+/// not change: O(1) memory, finds a cycle of any length.
+#[derive(Clone, Copy, Debug)]
+struct CycleWatch {
+    saved: Option<u64>,
+    power: u32,
+    lam: u32,
+    yielder: Option<AgentId>,
+    yielded_in_round: bool,
+    breaks: u32,
+}
+
+impl CycleWatch {
+    const fn new() -> Self {
+        CycleWatch {
+            saved: None,
+            power: 1,
+            lam: 0,
+            yielder: None,
+            yielded_in_round: false,
+            breaks: 0,
+        }
+    }
+
+    fn restart(&mut self, h: Option<u64>) {
+        self.saved = h;
+        self.power = 1;
+        self.lam = 0;
+    }
+
+    /// Records state `h`; true if it repeats one seen since the last restart.
+    fn see(&mut self, h: u64) -> bool {
+        if self.saved == Some(h) {
+            return true;
+        }
+        self.lam += 1;
+        if self.saved.is_none() || self.lam >= self.power {
+            self.saved = Some(h);
+            self.power = self.power.saturating_mul(2);
+            self.lam = 0;
+        }
+        false
+    }
+}
+
+/// FNV-1a of every agent's position, goal and state: with the map unchanged it determines the
+/// next round of every deterministic method.
+fn state_hash<const CELLS: usize, const AGENTS: usize>(team: &Team<CELLS, AGENTS>) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |v: u16| {
+        for b in v.to_le_bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for i in 0..team.len() {
+        eat(team.pos[i].0);
+        eat(team.goals[i].0);
+        eat(u16::from(team.is_active(i)));
+    }
+    h
+}
+
 /// A team of at most `AGENTS` agents exploring a maze of at most `CELLS` cells with method `M`.
 #[derive(Clone, Debug)]
 pub struct Explorer<const CELLS: usize, const AGENTS: usize, M> {
@@ -136,6 +198,7 @@ pub struct Explorer<const CELLS: usize, const AGENTS: usize, M> {
     unknown_before: usize,
     pending: Vec<Option<Cell>, AGENTS>,
     merged_in_round: bool,
+    cycle: CycleWatch,
     cost: u64,
     next_agent: usize,
     in_round: bool,
@@ -196,6 +259,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
             unknown_before: 0,
             pending: Vec::new(),
             merged_in_round: false,
+            cycle: CycleWatch::new(),
             cost: 0,
             next_agent: 0,
             in_round: false,
@@ -308,6 +372,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         self.last_progress = 0;
         self.unknown_before = team.map.unknown_count();
         self.merged_in_round = false;
+        self.cycle = CycleWatch::new();
         self.cost = 0;
         self.next_agent = 0;
         self.in_round = false;
@@ -365,7 +430,14 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
             }
             let from = self.team.pos[i];
             let dims = self.team.dims();
-            let planned = self.method.next_cell(&self.team, i, &mut self.bfs);
+            let planned = if self.cycle.yielder == Some(i) {
+                // This agent gives way for one round to break a detected cycle.
+                self.cycle.yielder = None;
+                self.cycle.yielded_in_round = true;
+                None
+            } else {
+                self.method.next_cell(&self.team, i, &mut self.bfs)
+            };
             if let Some(to) = planned {
                 // Only into a cell the team knows to be free and nobody occupies.
                 let known_free = self.team.map.knowledge(to) == Knowledge::Free;
@@ -421,18 +493,43 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         self.in_round = false;
         self.method.assign(&mut self.team, &mut self.bfs, false);
         let unknown = self.team.map.unknown_count();
-        if unknown < self.unknown_before {
+        let learned = unknown < self.unknown_before;
+        if learned {
             self.last_progress = self.rounds;
             self.unknown_before = unknown;
         }
+        let yielded = core::mem::take(&mut self.cycle.yielded_in_round);
         let waiting = self.pending.iter().any(Option::is_some);
-        if self.moved_in_round == 0 && !self.merged_in_round && !waiting {
+        if self.moved_in_round == 0 && !self.merged_in_round && !waiting && !yielded {
             self.idle_rounds += 1;
             let (limit, reason) = self.method.idle_stop();
             if self.idle_rounds >= limit {
                 self.stop = Some(reason);
+                return;
             }
         }
+        if learned || self.moved_in_round == 0 {
+            self.cycle.restart(None);
+        } else {
+            let h = state_hash(&self.team);
+            if self.cycle.see(h) {
+                // The same positions and goals on an unchanged map: the run would repeat
+                // itself for ever. One agent gives way for a round, a different one each time.
+                let active: Vec<AgentId, AGENTS> = self.team.active_agents().collect();
+                if !active.is_empty() {
+                    let k = self.cycle.breaks as usize % active.len();
+                    self.cycle.yielder = Some(active[k]);
+                    self.cycle.breaks += 1;
+                }
+                self.cycle.restart(Some(h));
+            }
+        }
+    }
+
+    /// Cycles broken so far: times a repeated state on an unchanged map made an agent give
+    /// way for a round (0 in every run the published model finishes).
+    pub fn cycles_broken(&self) -> u32 {
+        self.cycle.breaks
     }
 
     /// Robot `agent` fails now: it stops moving and sensing, stays where it is as an

@@ -250,6 +250,8 @@ pub struct RunResult {
     pub unreachable_left: usize,
     /// Observations the lossy link delayed by a round.
     pub messages_delayed: u64,
+    /// Livelocks broken: a repeated state on an unchanged map made an agent give way.
+    pub cycles_broken: u32,
     /// Checksum of the whole trace (core's `TraceHash`), as the firmware reports it.
     pub trace_checksum: String,
     /// `trace[r]` = positions after round `r + 1`.
@@ -471,6 +473,7 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         unknown_left: ex.map().unknown_count(),
         unreachable_left: ex.unreachable_unknown(),
         messages_delayed,
+        cycles_broken: ex.cycles_broken(),
         trace_checksum: format!("{:#018x}", hash.value()),
         trace,
         goals,

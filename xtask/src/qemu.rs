@@ -38,10 +38,16 @@ pub fn lines(out: &str, tag: &str) -> Vec<Fields> {
 pub fn build_firmware() -> Result<PathBuf, String> {
     ensure_target(TARGET)?;
     let dir = root().join("firmware-example");
+    // Panic locations embed source paths: remap the checkout's path so the flash figures do
+    // not depend on where the repository was cloned (these flags add to .cargo/config.toml's).
+    let remap = format!(
+        "target.{TARGET}.rustflags=[\"--remap-path-prefix={}=/mazeswarm\"]",
+        root().display()
+    );
     output(
         cargo()
             .current_dir(&dir)
-            .args(["build", "--release", "--bins"]),
+            .args(["build", "--release", "--bins", "--config", &remap]),
     )?;
     Ok(dir.join("target").join(TARGET).join("release"))
 }
