@@ -69,6 +69,21 @@ fn panic_sites(objdump: &Path, elf_path: &Path) -> Result<usize, String> {
         .count())
 }
 
+/// How far a figure may exceed its saved value before the check fails. Code placement varies
+/// by a few bytes with the checkout's path (cargo's crate hashes differ, and with them
+/// inlining), so flash and stack get a little slack; sizes from `size_of` get none.
+fn slack(key: &str, budget: u64) -> u64 {
+    if key.ends_with(".flash") {
+        (budget / 200).max(128)
+    } else if key.ends_with(".stack") || key.ends_with(".ram_total") {
+        64
+    } else if key.ends_with(".panic_sites") {
+        2
+    } else {
+        0
+    }
+}
+
 fn read_budget(path: &Path) -> BTreeMap<String, u64> {
     std::fs::read_to_string(path)
         .unwrap_or_default()
@@ -229,6 +244,8 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
         let mut text = String::from(
             "# Memory budget of the firmware example, checked by `cargo xtask mem`.\n\
              # Rewritten from the measured figures by `cargo xtask mem --save`; bytes.\n\
+             # Checked with a little slack for flash (0.5%, at least 128 B), stack and RAM (64 B)\n\
+             # and panic sites (2): code placement varies slightly with the checkout's path.\n\
              # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new_64.ram_total <= 32768.\n",
         );
         for (k, v) in &figures {
@@ -249,7 +266,9 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
         }
         for (k, v) in &figures {
             match budget.get(k) {
-                Some(b) if v > b => failures.push(format!("{k} = {v} exceeds its budget of {b}")),
+                Some(b) if *v > b + slack(k, *b) => {
+                    failures.push(format!("{k} = {v} exceeds its budget of {b} (+{} slack)", slack(k, *b)));
+                }
                 Some(_) => {}
                 None => failures.push(format!(
                     "{k} = {v} has no budget in {BUDGET} (run `cargo xtask mem --save`)"
