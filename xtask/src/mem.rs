@@ -267,7 +267,10 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
         for (k, v) in &figures {
             match budget.get(k) {
                 Some(b) if *v > b + slack(k, *b) => {
-                    failures.push(format!("{k} = {v} exceeds its budget of {b} (+{} slack)", slack(k, *b)));
+                    failures.push(format!(
+                        "{k} = {v} exceeds its budget of {b} (+{} slack)",
+                        slack(k, *b)
+                    ));
                 }
                 Some(_) => {}
                 None => failures.push(format!(
