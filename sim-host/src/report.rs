@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::plot;
-use crate::stats::{self, CopelandRow, PaperRow, RANKED, SummaryRow};
+use crate::stats::{self, CopelandRow, PaperRow, RANKED, SummaryRow, find};
 use crate::sweep::{self, Group, RunRow, SweepConfig, Variant, write_atomic};
 
 /// Extra facts for the report's setup section.
@@ -91,17 +91,6 @@ fn metric_title(m: &str) -> &str {
         "coverage" => "Coverage",
         other => other,
     }
-}
-
-fn find<'a>(sum: &'a [SummaryRow], v: &Variant, g: &Group, metric: &str) -> Option<&'a SummaryRow> {
-    sum.iter().find(|s| {
-        s.method == v.method.name()
-            && s.lambda == v.lambda
-            && s.size == g.size
-            && s.obstacle_prob == g.p
-            && s.agents == g.agents
-            && s.metric == metric
-    })
 }
 
 /// Draws the figures; returns `(title, file stem)` of each.
@@ -263,6 +252,19 @@ fn join<T: std::fmt::Display>(xs: impl Iterator<Item = T>) -> String {
     xs.map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
 }
 
+/// The header of a table with a column per team size.
+fn agents_header(md: &mut String, agents: &[usize]) {
+    md.push_str("| method |");
+    for a in agents {
+        let _ = write!(md, " {a} agents |");
+    }
+    md.push_str("\n|---|");
+    for _ in agents {
+        md.push_str("---:|");
+    }
+    md.push('\n');
+}
+
 fn fmt_num(x: f64) -> String {
     if x == 0.0 {
         "0".into()
@@ -339,15 +341,7 @@ fn markdown(
             }
             for &p in &cfg.obstacle_probs {
                 let _ = writeln!(md, "**{}, {size}x{size}, p = {p}**\n", metric_title(metric));
-                let _ = write!(md, "| method |");
-                for a in &cfg.agents {
-                    let _ = write!(md, " {a} agents |");
-                }
-                let _ = write!(md, "\n|---|");
-                for _ in &cfg.agents {
-                    let _ = write!(md, "---:|");
-                }
-                md.push('\n');
+                agents_header(&mut md, &cfg.agents);
                 for v in &cfg.variants {
                     let _ = write!(md, "| {} |", label(cfg, v));
                     for &a in &cfg.agents {
@@ -522,15 +516,7 @@ fn fault_section(md: &mut String, cfg: &SweepConfig, rows: &[RunRow], figs: &[(S
         for &size in &cfg.sizes {
             for &p in &cfg.obstacle_probs {
                 let _ = writeln!(md, "**{label}, {size}x{size}, p = {p}**\n");
-                let _ = write!(md, "| method |");
-                for a in &cfg.agents {
-                    let _ = write!(md, " {a} agents |");
-                }
-                let _ = write!(md, "\n|---|");
-                for _ in &cfg.agents {
-                    let _ = write!(md, "---:|");
-                }
-                md.push('\n');
+                agents_header(md, &cfg.agents);
                 for v in &cfg.variants {
                     let _ = write!(md, "| {} |", label_of(cfg, v));
                     for &a in &cfg.agents {

@@ -175,18 +175,26 @@ pub fn summarise(cfg: &SweepConfig, rows: &[RunRow]) -> Vec<SummaryRow> {
     out
 }
 
+/// The summary of `metric` for `v` in group `g`.
+pub fn find<'a>(
+    sum: &'a [SummaryRow],
+    v: &Variant,
+    g: &Group,
+    metric: &str,
+) -> Option<&'a SummaryRow> {
+    sum.iter().find(|s| {
+        s.method == v.method.name()
+            && s.lambda == v.lambda
+            && s.size == g.size
+            && s.obstacle_prob == g.p
+            && s.agents == g.agents
+            && s.metric == metric
+    })
+}
+
 /// The mean of `metric` for `v` in group `g`, from summaries.
 pub fn mean_of(sum: &[SummaryRow], v: &Variant, g: &Group, metric: &str) -> Option<f64> {
-    sum.iter()
-        .find(|s| {
-            s.method == v.method.name()
-                && s.lambda == v.lambda
-                && s.size == g.size
-                && s.obstacle_prob == g.p
-                && s.agents == g.agents
-                && s.metric == metric
-        })
-        .map(|s| s.mean)
+    find(sum, v, g, metric).map(|s| s.mean)
 }
 
 /// Copeland points of `n` entries from a table of means: `means[e][k]` is entry `e`'s mean on
