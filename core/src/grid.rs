@@ -12,6 +12,7 @@
 //! ```
 
 use core::fmt;
+use core::num::NonZeroU16;
 
 /// Largest number of cells any capacity may hold: cell indices and distances are `u16`.
 pub const MAX_CELLS: usize = u16::MAX as usize;
@@ -20,12 +21,16 @@ pub const MAX_CELLS: usize = u16::MAX as usize;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Dims {
     rows: u16,
-    cols: u16,
+    // Non-zero, so dividing a cell index by it needs no zero check (and no panic site).
+    cols: NonZeroU16,
 }
 
 impl Dims {
     /// A 1x1 grid (placeholder dimensions of an empty container).
-    pub const ONE: Dims = Dims { rows: 1, cols: 1 };
+    pub const ONE: Dims = Dims {
+        rows: 1,
+        cols: NonZeroU16::MIN,
+    };
 
     /// Dimensions of `rows x cols`, or `None` if either is 0 or the grid has more than
     /// [`MAX_CELLS`] cells.
@@ -33,10 +38,13 @@ impl Dims {
         if rows == 0 || cols == 0 || rows > MAX_CELLS || cols > MAX_CELLS {
             return None;
         }
+        let Some(nz) = NonZeroU16::new(cols as u16) else {
+            return None;
+        };
         match rows.checked_mul(cols) {
             Some(n) if n <= MAX_CELLS => Some(Dims {
                 rows: rows as u16,
-                cols: cols as u16,
+                cols: nz,
             }),
             _ => None,
         }
@@ -49,12 +57,12 @@ impl Dims {
 
     /// Number of columns.
     pub const fn cols(&self) -> usize {
-        self.cols as usize
+        self.cols.get() as usize
     }
 
     /// Number of cells.
     pub const fn len(&self) -> usize {
-        self.rows as usize * self.cols as usize
+        self.rows as usize * self.cols.get() as usize
     }
 
     /// Always false: a grid has at least one cell.
@@ -65,14 +73,14 @@ impl Dims {
     /// Number of interior cells (the grid without its outer ring).
     pub const fn interior_len(&self) -> usize {
         let r = self.rows as usize;
-        let c = self.cols as usize;
+        let c = self.cols.get() as usize;
         if r < 3 || c < 3 { 0 } else { (r - 2) * (c - 2) }
     }
 
     /// The cell at `(row, col)`, if inside.
     pub const fn cell(&self, row: usize, col: usize) -> Option<Cell> {
-        if row < self.rows as usize && col < self.cols as usize {
-            Some(Cell((row * self.cols as usize + col) as u16))
+        if row < self.rows as usize && col < self.cols.get() as usize {
+            Some(Cell((row * self.cols.get() as usize + col) as u16))
         } else {
             None
         }
@@ -89,12 +97,12 @@ impl Dims {
 
     /// Row of a cell.
     pub const fn row(&self, c: Cell) -> usize {
-        c.0 as usize / self.cols as usize
+        c.0 as usize / self.cols.get() as usize
     }
 
     /// Column of a cell.
     pub const fn col(&self, c: Cell) -> usize {
-        c.0 as usize % self.cols as usize
+        c.0 as usize % self.cols.get() as usize
     }
 
     /// `(row, col)` of a cell.
@@ -116,7 +124,7 @@ impl Dims {
     /// The neighbour of `c` in direction `d`, if inside.
     #[inline]
     pub fn step(&self, c: Cell, d: Dir) -> Option<Cell> {
-        let cols = self.cols as usize;
+        let cols = self.cols.get() as usize;
         let i = c.0 as usize;
         let (row, col) = (i / cols, i % cols);
         match d {
@@ -132,7 +140,7 @@ impl Dims {
     /// True if `c` lies on the outer ring.
     pub const fn is_ring(&self, c: Cell) -> bool {
         let (r, col) = self.coords(c);
-        r == 0 || col == 0 || r + 1 == self.rows as usize || col + 1 == self.cols as usize
+        r == 0 || col == 0 || r + 1 == self.rows as usize || col + 1 == self.cols.get() as usize
     }
 
     /// Manhattan distance between two cells.
