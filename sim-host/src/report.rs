@@ -438,20 +438,10 @@ pub fn fault_effects(
     rows: &[RunRow],
 ) -> Vec<(String, Variant, Group, f64, f64, f64)> {
     let mut out = Vec::new();
-    let key = |r: &RunRow| {
-        (
-            r.method.clone(),
-            r.lambda.map(f64::to_bits),
-            r.size,
-            r.obstacle_prob.to_bits(),
-            r.agents,
-            r.run,
-        )
-    };
     let base: BTreeMap<_, (u32, u64)> = rows
         .iter()
         .filter(|r| r.fault == "none")
-        .map(|r| (key(r), (r.rounds, r.cost)))
+        .map(|r| (r.key(), (r.rounds, r.cost)))
         .collect();
     for f in cfg.conditions().iter().skip(1) {
         let label = f.label();
@@ -467,7 +457,7 @@ pub fn fault_effects(
                         && r.obstacle_prob == g.p
                         && r.agents == g.agents
                 }) {
-                    let Some(&(br, bc)) = base.get(&key(r)) else {
+                    let Some(&(br, bc)) = base.get(&r.key()) else {
                         continue;
                     };
                     n += 1;

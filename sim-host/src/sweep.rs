@@ -232,6 +232,23 @@ pub struct RunRow {
 /// One run's scenario: its group, run index, seed, maze and starts.
 type Scenario = (Group, u32, u64, Maze, Vec<(usize, usize)>);
 
+/// Which run a row is, fault setting aside: method, lambda, group and run index.
+pub type RunKey = (String, Option<u64>, usize, u64, usize, u32);
+
+impl RunRow {
+    /// The row's identity apart from its fault setting.
+    pub fn key(&self) -> RunKey {
+        (
+            self.method.clone(),
+            self.lambda.map(f64::to_bits),
+            self.size,
+            self.obstacle_prob.to_bits(),
+            self.agents,
+            self.run,
+        )
+    }
+}
+
 /// What went wrong in a sweep.
 pub type SweepError = String;
 
@@ -403,15 +420,7 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(SweepConfig, Vec<RunRow>), SweepError>
     let cfg = cfg.ok_or("no directories to merge")?;
     let mut seen = std::collections::HashSet::new();
     for r in &rows {
-        let key = (
-            r.method.clone(),
-            r.lambda.map(f64::to_bits),
-            r.size,
-            r.obstacle_prob.to_bits(),
-            r.agents,
-            r.run,
-            r.fault.clone(),
-        );
+        let key = (r.key(), r.fault.clone());
         if !seen.insert(key) {
             return Err(format!(
                 "run {} of {} (size {}, p {}, {} agents) is in more than one shard",
