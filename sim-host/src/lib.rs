@@ -4,6 +4,7 @@
 //! given mazes, and (in the `mazeswarm` binary) the command line.
 
 pub mod bench;
+pub mod energy;
 pub mod scenario;
 pub mod sim;
 
@@ -12,6 +13,27 @@ pub use sim::{
     FieldType, Maze, MethodSpec, Record, RunResult, SimError, replay, replay_line, simulate,
 };
 pub mod plot;
+
+/// The repository's golden scenarios (`data/reference/golden`), found from where this crate
+/// was built, so `bench` works from any working directory of a checkout.
+pub fn golden_dir() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/reference/golden")
+}
+
+/// `dir`, or the repository's golden scenarios; an error naming the directory if it is absent.
+pub fn goldens_or_default(dir: Option<&std::path::Path>) -> Result<std::path::PathBuf, String> {
+    let d = dir.map_or_else(golden_dir, std::path::Path::to_path_buf);
+    if d.is_dir() {
+        Ok(d)
+    } else if dir.is_some() {
+        Err(format!("--goldens {}: no such directory", d.display()))
+    } else {
+        Err(format!(
+            "the golden scenarios are not at {} (a checkout's data/reference/golden); pass --goldens DIR",
+            d.display()
+        ))
+    }
+}
 pub mod report;
 pub mod stats;
 pub mod sweep;

@@ -52,11 +52,15 @@ enum Command {
         /// Where to write the merged outputs.
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
+        #[command(flatten)]
+        paper: PaperArg,
     },
     /// Rebuild summary.csv, copeland.csv, the plots and report.md from a sweep's runs.csv.
     Report {
         /// A sweep's output directory (with runs.csv and sweep.json).
         dir: PathBuf,
+        #[command(flatten)]
+        paper: PaperArg,
     },
     /// Measurements behind BENCHMARKS.md (Markdown on stdout).
     #[command(subcommand)]
@@ -106,15 +110,41 @@ struct SweepArgs {
     /// Worker threads (default: one per core).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
     threads: Option<u16>,
-    /// The paper's table, compared with when the groups match.
-    #[arg(long, default_value = "../shared/reference/paper-15x15.csv")]
-    paper: PathBuf,
+    #[command(flatten)]
+    paper: PaperArg,
+    #[command(flatten)]
+    energy: EnergyArg,
     /// Fault settings besides the fault-free one: agent 0 fails at each of these rounds.
     #[arg(long, value_delimiter = ',', value_parser = clap::value_parser!(u32).range(1..))]
     fail_rounds: Vec<u32>,
     /// Fault settings: message loss probabilities (observations a round late).
     #[arg(long, value_delimiter = ',', value_parser = parse_prob)]
     loss_probs: Vec<f64>,
+}
+
+#[derive(Args, Debug, Clone, Copy)]
+struct EnergyArg {
+    /// Energy prices in joules, KEY=J,...: move (one cell), turn90, turn180, idle (a round
+    /// standing still), tx and rx (a radio byte). Keys not given keep the default, a
+    /// TurtleBot3 Burger on 0.3 m cells (docs/metrics.md):
+    /// move=10.9,turn90=4.42,turn180=8.84,idle=6.14,tx=1.15e-7,rx=1.1e-7.
+    #[arg(long, value_name = "PRICES", default_value = "default")]
+    energy: mazeswarm_sim::energy::Prices,
+}
+
+#[derive(Args, Debug, Clone)]
+struct PaperArg {
+    /// The paper's table to compare with, in the form of data/reference/paper-15x15.csv
+    /// (default: that table, built into the program). A missing or malformed file is an error.
+    #[arg(long, value_name = "FILE")]
+    paper: Option<PathBuf>,
+}
+
+impl PaperArg {
+    fn load(&self) -> anyhow::Result<mazeswarm_sim::report::PaperTable> {
+        mazeswarm_sim::report::PaperTable::load(self.paper.as_deref())
+            .map_err(|e| anyhow::anyhow!("--paper {e}"))
+    }
 }
 
 fn parse_shard(s: &str) -> Result<(u32, u32), String> {
@@ -138,9 +168,9 @@ enum BenchCommand {
     /// Golden replay time against the published code's, and agent-steps per second of every
     /// method on 15x15 mazes with 1 and 10 agents.
     Speed {
-        /// Directory of golden scenarios.
-        #[arg(long, default_value = "../shared/reference/golden")]
-        goldens: PathBuf,
+        /// Directory of golden scenarios (default: the repository's data/reference/golden).
+        #[arg(long, value_name = "DIR")]
+        goldens: Option<PathBuf>,
         /// Replays of each golden file.
         #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..))]
         repeats: u32,
@@ -170,9 +200,9 @@ enum BenchCommand {
     /// How often HEDAC with an f32 or 16.16 fixed-point field reproduces the f64 decisions,
     /// on the hedac goldens and generated 15x15 mazes.
     HedacField {
-        /// Directory of golden scenarios.
-        #[arg(long, default_value = "../shared/reference/golden")]
-        goldens: PathBuf,
+        /// Directory of golden scenarios (default: the repository's data/reference/golden).
+        #[arg(long, value_name = "DIR")]
+        goldens: Option<PathBuf>,
         /// Generated mazes per density.
         #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
         runs: u32,
@@ -216,6 +246,8 @@ struct RunArgs {
     json: bool,
     #[command(flatten)]
     faults: FaultArgs,
+    #[command(flatten)]
+    energy: EnergyArg,
 }
 
 #[derive(Args, Debug, Clone, Copy)]
@@ -338,16 +370,18 @@ fn main() -> ExitCode {
         Command::Replay { files } => return cmd_replay(&files),
         Command::Maze(a) => cmd_maze(a),
         Command::Sweep(a) => cmd_sweep(a),
-        Command::Merge { dirs, out } => cmd_merge(&dirs, &out),
-        Command::Report { dir } => cmd_report(&dir),
+        Command::Merge { dirs, out, paper } => cmd_merge(&dirs, &out, &paper),
+        Command::Report { dir, paper } => cmd_report(&dir, &paper),
         Command::Bench(b) => match b {
             BenchCommand::Speed {
                 goldens,
                 repeats,
                 runs,
-            } => mazeswarm_sim::bench::report(&goldens, repeats, runs),
+            } => mazeswarm_sim::goldens_or_default(goldens.as_deref())
+                .and_then(|g| mazeswarm_sim::bench::report(&g, repeats, runs)),
             BenchCommand::HedacField { goldens, runs } => {
-                mazeswarm_sim::bench::hedac_fields(&goldens, runs)
+                mazeswarm_sim::goldens_or_default(goldens.as_deref())
+                    .and_then(|g| mazeswarm_sim::bench::hedac_fields(&g, runs))
             }
             BenchCommand::Scaling {
                 sizes,
@@ -442,7 +476,7 @@ fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
         trace: false,
         on_round: if a.render { Some(&mut show) } else { None },
     };
-    let r = simulate(&maze, &starts, &spec, record)?;
+    let r = simulate(&maze, &starts, &spec, record)?.priced(&a.energy.energy.model());
     if a.json {
         println!("{}", serde_json::to_string(&r)?);
         return Ok(());
@@ -457,6 +491,11 @@ fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
     println!("coverage         {:.4}", r.coverage);
     println!("efficiency       {:.4}", r.efficiency);
     println!("map quality      {:.4}", r.map_quality);
+    let act = &r.activity;
+    println!(
+        "energy           {:.1} J  ({} moves, {} + {} turns of 90/180 degrees, {} idle robot-rounds)",
+        r.energy_j, act.moves, act.turns_90, act.turns_180, act.idle_rounds
+    );
     if r.unknown_left > 0 {
         println!(
             "unknown left     {} ({} unreachable)",
@@ -534,6 +573,8 @@ fn build_pool(threads: Option<u16>) -> anyhow::Result<()> {
 
 fn cmd_sweep(a: SweepArgs) -> anyhow::Result<()> {
     use mazeswarm_sim::sweep::{SweepConfig, Variant};
+    // Read the paper's table before hours of work, not after.
+    let paper = a.paper.load()?;
     let mut variants = Vec::new();
     for &m in &a.methods {
         if variants.iter().any(|v: &Variant| v.method == m) {
@@ -576,6 +617,7 @@ fn cmd_sweep(a: SweepArgs) -> anyhow::Result<()> {
                 loss: q,
             }))
             .collect(),
+        energy: a.energy.energy,
     };
     let smallest = cfg
         .sizes
@@ -609,7 +651,7 @@ fn cmd_sweep(a: SweepArgs) -> anyhow::Result<()> {
     let ctx = mazeswarm_sim::report::Context {
         command: Some(command_line()),
         wall_s: Some(wall),
-        paper: Some(a.paper.clone()),
+        paper: Some(paper),
     };
     mazeswarm_sim::report::write_all(&a.out, &cfg, &rows, &ctx).map_err(anyhow::Error::msg)?;
     eprintln!(
@@ -625,12 +667,13 @@ fn command_line() -> String {
     format!("mazeswarm {}", args.join(" "))
 }
 
-fn cmd_merge(dirs: &[PathBuf], out: &std::path::Path) -> anyhow::Result<()> {
+fn cmd_merge(dirs: &[PathBuf], out: &std::path::Path, paper: &PaperArg) -> anyhow::Result<()> {
+    let paper = paper.load()?;
     let (cfg, rows) = mazeswarm_sim::sweep::merge(dirs).map_err(anyhow::Error::msg)?;
     let ctx = mazeswarm_sim::report::Context {
         command: Some(command_line()),
         wall_s: None,
-        paper: Some(PathBuf::from("../shared/reference/paper-15x15.csv")),
+        paper: Some(paper),
     };
     mazeswarm_sim::report::write_all(out, &cfg, &rows, &ctx).map_err(anyhow::Error::msg)?;
     eprintln!(
@@ -641,14 +684,15 @@ fn cmd_merge(dirs: &[PathBuf], out: &std::path::Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn cmd_report(dir: &std::path::Path) -> anyhow::Result<()> {
+fn cmd_report(dir: &std::path::Path, paper: &PaperArg) -> anyhow::Result<()> {
+    let paper = paper.load()?;
     let cfg = mazeswarm_sim::sweep::read_config(dir).map_err(anyhow::Error::msg)?;
     let rows =
         mazeswarm_sim::sweep::read_runs(&dir.join("runs.csv")).map_err(anyhow::Error::msg)?;
     let ctx = mazeswarm_sim::report::Context {
         command: None,
         wall_s: None,
-        paper: Some(PathBuf::from("../shared/reference/paper-15x15.csv")),
+        paper: Some(paper),
     };
     mazeswarm_sim::report::report(dir, &cfg, &rows, &ctx).map_err(anyhow::Error::msg)?;
     eprintln!("mazeswarm: rebuilt the report in {}", dir.display());

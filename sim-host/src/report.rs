@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::plot;
 use crate::stats::{self, CopelandRow, PaperRow, RANKED, SummaryRow, find};
@@ -17,7 +17,37 @@ pub struct Context {
     /// Wall time of the sweep, seconds.
     pub wall_s: Option<f64>,
     /// The paper's table, to compare with when the groups match.
-    pub paper: Option<PathBuf>,
+    pub paper: Option<PaperTable>,
+}
+
+/// A table of the paper's results and where it came from.
+#[derive(Clone, Debug)]
+pub struct PaperTable {
+    /// Where the rows came from, as the report names it.
+    pub source: String,
+    /// The rows.
+    pub rows: Vec<PaperRow>,
+}
+
+impl PaperTable {
+    /// The table built into the program (`data/reference/paper-15x15.csv`).
+    pub fn builtin() -> Self {
+        PaperTable {
+            source: "data/reference/paper-15x15.csv, built in".into(),
+            rows: stats::builtin_paper(),
+        }
+    }
+
+    /// The built-in table, or the one in `path`; a missing or malformed file is an error.
+    pub fn load(path: Option<&Path>) -> Result<Self, String> {
+        match path {
+            None => Ok(Self::builtin()),
+            Some(p) => Ok(PaperTable {
+                source: p.display().to_string(),
+                rows: stats::read_paper(p)?,
+            }),
+        }
+    }
 }
 
 fn csv_bytes<T: serde::Serialize>(rows: &[T]) -> Result<Vec<u8>, String> {
@@ -59,16 +89,12 @@ pub fn report(dir: &Path, cfg: &SweepConfig, rows: &[RunRow], ctx: &Context) -> 
     let plots = dir.join("plots");
     std::fs::create_dir_all(&plots).map_err(io(&plots))?;
     let figures = draw(&plots, cfg, &summary, &copeland, rows)?;
-    let paper = match &ctx.paper {
-        Some(p) if p.exists() => Some(stats::read_paper(p)?),
-        _ => None,
-    };
     let md = markdown(
         cfg,
         rows,
         &summary,
         &copeland,
-        paper.as_deref(),
+        ctx.paper.as_ref(),
         &figures,
         ctx,
     );
@@ -85,6 +111,7 @@ fn metric_title(m: &str) -> &str {
         "rounds" => "Rounds",
         "cost" => "Cost (total moves)",
         "efficiency" => "Efficiency (cells per move)",
+        "energy_j" => "Energy (J)",
         "exploration_time_s" => "Exploration time (s)",
         "planning_s" => "Planning time (s)",
         "map_quality" => "Map quality",
@@ -284,7 +311,7 @@ fn markdown(
     rows: &[RunRow],
     sum: &[SummaryRow],
     cop: &[CopelandRow],
-    paper: Option<&[PaperRow]>,
+    paper: Option<&PaperTable>,
     figs: &[(String, String)],
     ctx: &Context,
 ) -> String {
@@ -544,7 +571,8 @@ fn label_of(cfg: &SweepConfig, v: &Variant) -> String {
     label(cfg, v)
 }
 
-fn paper_section(md: &mut String, cfg: &SweepConfig, sum: &[SummaryRow], paper: &[PaperRow]) {
+fn paper_section(md: &mut String, cfg: &SweepConfig, sum: &[SummaryRow], table: &PaperTable) {
+    let paper = &table.rows;
     let mut any = false;
     let mut section = String::new();
     let mut within = BTreeMap::<&str, (usize, usize, usize)>::new();
@@ -603,9 +631,10 @@ fn paper_section(md: &mut String, cfg: &SweepConfig, sum: &[SummaryRow], paper: 
     let _ = writeln!(md, "## Comparison with the paper\n");
     let _ = writeln!(
         md,
-        "Our mean and standard error beside the paper's (`reference/paper-15x15.csv`, 1000 runs \
+        "Our mean and standard error beside the paper's (`{}`, 1000 runs \
          per row, standard error = std / sqrt(1000)), and their difference in combined standard \
-         errors.\n"
+         errors.\n",
+        table.source
     );
     for (metric, (n, two, four)) in &within {
         let _ = writeln!(

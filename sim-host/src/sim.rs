@@ -8,6 +8,7 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use fixed::types::I16F16;
+use mazeswarm_core::energy::{Activity, EnergyModel, Odometry};
 use mazeswarm_core::grid::{Dims, Grid, Terrain};
 use mazeswarm_core::methods::{CuBso, CuJgr, CuMnm, CuNew, FloodFill, Hedac, Nf, Params};
 use mazeswarm_core::{Cell, Config, Explorer, Knowledge, Method, MethodKind, Metrics, SetupError};
@@ -254,12 +255,38 @@ pub struct RunResult {
     pub cycles_broken: u32,
     /// Checksum of the whole trace (core's `TraceHash`), as the firmware reports it.
     pub trace_checksum: String,
+    /// What the robots did: the units of the energy figure.
+    #[serde(flatten, with = "ActivityDef")]
+    pub activity: Activity,
+    /// The energy of `activity` under the default model (`EnergyModel::TURTLEBOT3_BURGER`;
+    /// [`RunResult::priced`] re-prices it), joules.
+    pub energy_j: f64,
     /// `trace[r]` = positions after round `r + 1`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trace: Option<Vec<Vec<[usize; 2]>>>,
     /// `goals[0]` = initial goals, `goals[r]` = goals after round `r`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goals: Option<Vec<Vec<[usize; 2]>>>,
+}
+
+/// Serializes core's [`Activity`] (core has no serde).
+#[derive(Serialize)]
+#[serde(remote = "Activity")]
+struct ActivityDef {
+    moves: u64,
+    turns_90: u64,
+    turns_180: u64,
+    idle_rounds: u64,
+    radio_tx_bytes: u64,
+    radio_rx_bytes: u64,
+}
+
+impl RunResult {
+    /// The result with its energy priced by `model`.
+    pub fn priced(mut self, model: &EnergyModel) -> Self {
+        self.energy_j = model.joules(&self.activity);
+        self
+    }
 }
 
 /// Why a run could not be made.
@@ -429,6 +456,8 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
     if let Some(cb) = record.on_round.as_mut() {
         cb(0, &render(&ex, &truth));
     }
+    let mut odo = Odometry::<A>::new(starts.len());
+    let mut at_start: Vec<Cell> = ex.positions().to_vec();
     let stop = loop {
         if let Some((agent, round)) = faults.fail {
             if !ex.in_round() && ex.rounds() + 1 >= round {
@@ -440,6 +469,9 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         let Ok(done) = ex.step_round(&mut grid);
         planning += t.elapsed().as_secs_f64();
         if ex.rounds() > before {
+            odo.round(&dims, &at_start, ex.positions(), |a| ex.team().is_active(a));
+            at_start.clear();
+            at_start.extend_from_slice(ex.positions());
             hash.push(&dims, ex.positions());
             if let Some(t) = trace.as_mut() {
                 t.push(coords(ex.positions()));
@@ -475,6 +507,8 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         messages_delayed,
         cycles_broken: ex.cycles_broken(),
         trace_checksum: format!("{:#018x}", hash.value()),
+        activity: odo.activity(),
+        energy_j: EnergyModel::default().joules(&odo.activity()),
         trace,
         goals,
     })

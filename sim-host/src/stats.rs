@@ -8,10 +8,11 @@ use serde::{Deserialize, Serialize};
 use crate::sweep::{Group, RunRow, SweepConfig, Variant};
 
 /// The metrics summarised, with whether larger is better.
-pub const METRICS: [(&str, bool); 7] = [
+pub const METRICS: [(&str, bool); 8] = [
     ("rounds", false),
     ("cost", false),
     ("efficiency", true),
+    ("energy_j", false),
     ("exploration_time_s", false),
     ("planning_s", false),
     ("map_quality", true),
@@ -19,7 +20,13 @@ pub const METRICS: [(&str, bool); 7] = [
 ];
 
 /// The metrics Copeland ranks.
-pub const RANKED: [&str; 4] = ["rounds", "cost", "efficiency", "exploration_time_s"];
+pub const RANKED: [&str; 5] = [
+    "rounds",
+    "cost",
+    "efficiency",
+    "energy_j",
+    "exploration_time_s",
+];
 
 /// A metric's value in a row (`None` for a timing not measured).
 pub fn value(r: &RunRow, metric: &str) -> Option<f64> {
@@ -27,6 +34,7 @@ pub fn value(r: &RunRow, metric: &str) -> Option<f64> {
         "rounds" => Some(f64::from(r.rounds)),
         "cost" => Some(r.cost as f64),
         "efficiency" => Some(r.efficiency),
+        "energy_j" => Some(r.energy_j),
         "exploration_time_s" => r.exploration_time_s,
         "planning_s" => r.planning_s,
         "map_quality" => Some(r.map_quality),
@@ -334,12 +342,33 @@ pub struct PaperRow {
     pub experiment_time_mean_s: f64,
 }
 
-/// Reads the paper's table.
-pub fn read_paper(path: &Path) -> Result<Vec<PaperRow>, String> {
-    let mut rd = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    rd.deserialize()
+/// The paper's table (`data/reference/paper-15x15.csv`), built into the program so that every
+/// sweep and report can compare with it from any working directory.
+pub const PAPER_15X15: &str = include_str!("../../data/reference/paper-15x15.csv");
+
+/// Parses a table in the form of `paper-15x15.csv`. An empty table is an error: a file that
+/// compares with nothing is almost surely the wrong file.
+pub fn parse_paper(text: &str) -> Result<Vec<PaperRow>, String> {
+    let rows: Vec<PaperRow> = csv::Reader::from_reader(text.as_bytes())
+        .deserialize()
         .collect::<Result<_, _>>()
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(|e| e.to_string())?;
+    if rows.is_empty() {
+        return Err("no rows".into());
+    }
+    Ok(rows)
+}
+
+/// The built-in paper table.
+pub fn builtin_paper() -> Vec<PaperRow> {
+    // Checked by a unit test: the embedded table parses.
+    parse_paper(PAPER_15X15).unwrap_or_default()
+}
+
+/// Reads a paper table from a file; a missing or malformed file is an error naming it.
+pub fn read_paper(path: &Path) -> Result<Vec<PaperRow>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    parse_paper(&text).map_err(|e| format!("{}: not a paper table: {e}", path.display()))
 }
 
 impl PaperRow {
@@ -386,9 +415,8 @@ mod tests {
     /// efficiency (12 of 12) and on exploration time (11.5, nf 10.5).
     #[test]
     fn the_papers_own_ranking() {
-        let path =
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/paper-15x15.csv");
-        let paper = read_paper(&path).unwrap();
+        let paper = builtin_paper();
+        assert_eq!(paper.len(), 84, "7 methods x 6 agent counts x 2 densities");
         let cfg = SweepConfig::paper();
         let mut sum = Vec::new();
         for r in &paper {

@@ -72,6 +72,9 @@ pub struct SweepConfig {
     /// Fault settings run besides the fault-free one, on the same scenarios.
     #[serde(default)]
     pub faults: Vec<Faults>,
+    /// The energy prices of `energy_j`.
+    #[serde(default)]
+    pub energy: crate::energy::Prices,
 }
 
 impl SweepConfig {
@@ -95,6 +98,7 @@ impl SweepConfig {
             timing: true,
             shard: None,
             faults: Vec::new(),
+            energy: crate::energy::Prices::default(),
         }
     }
 
@@ -227,6 +231,24 @@ pub struct RunRow {
     pub planning_s: Option<f64>,
     /// Exploration time as the paper computes it (blank with `--timing off`).
     pub exploration_time_s: Option<f64>,
+    /// 90 degree turns.
+    #[serde(default)]
+    pub turns_90: u64,
+    /// 180 degree turns.
+    #[serde(default)]
+    pub turns_180: u64,
+    /// Rounds an active robot stood still, summed over robots.
+    #[serde(default)]
+    pub idle_rounds: u64,
+    /// Radio bytes sent.
+    #[serde(default)]
+    pub radio_tx_bytes: u64,
+    /// Radio bytes received.
+    #[serde(default)]
+    pub radio_rx_bytes: u64,
+    /// Energy under the sweep's prices, joules.
+    #[serde(default)]
+    pub energy_j: f64,
 }
 
 /// One run's scenario: its group, run index, seed, maze and starts.
@@ -273,6 +295,7 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
         })
         .collect::<Result<_, _>>()?;
     let conditions = cfg.conditions();
+    let energy = cfg.energy.model();
     let n_vars = cfg.variants.len();
     let jobs: Vec<(usize, usize)> = (0..scenarios.len())
         .flat_map(|i| (0..conditions.len() * n_vars).map(move |v| (i, v)))
@@ -295,8 +318,9 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                 round_limit: None,
                 faults,
             };
-            let res =
-                simulate(maze, starts, &spec, Record::default()).map_err(|e| e.to_string())?;
+            let res = simulate(maze, starts, &spec, Record::default())
+                .map_err(|e| e.to_string())?
+                .priced(&energy);
             progress();
             Ok((
                 i,
@@ -319,6 +343,12 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                     unreachable_left: res.unreachable_left,
                     planning_s: cfg.timing.then_some(res.planning_s),
                     exploration_time_s: cfg.timing.then_some(res.exploration_time_s),
+                    turns_90: res.activity.turns_90,
+                    turns_180: res.activity.turns_180,
+                    idle_rounds: res.activity.idle_rounds,
+                    radio_tx_bytes: res.activity.radio_tx_bytes,
+                    radio_rx_bytes: res.activity.radio_rx_bytes,
+                    energy_j: res.energy_j,
                 },
             ))
         })

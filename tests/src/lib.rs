@@ -1,4 +1,4 @@
-//! Shared helpers of the workspace-level tests: where the shared reference data lives, and a
+//! Shared helpers of the workspace-level tests: where the reference data lives, and a
 //! plain, obviously-correct model of the planner's searches to check it against.
 
 pub mod arbitrary;
@@ -6,17 +6,14 @@ pub mod arbitrary;
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
-/// `../shared` beside the repository, or `$MAZESWARM_SHARED`.
-pub fn shared_dir() -> PathBuf {
-    if let Some(d) = std::env::var_os("MAZESWARM_SHARED") {
-        return PathBuf::from(d);
-    }
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared")
+/// The repository's reference data, `data/reference/`.
+pub fn reference_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/reference")
 }
 
 /// The golden scenario files, sorted, optionally only those of one method.
 pub fn golden_files(method: Option<&str>) -> Vec<PathBuf> {
-    let dir = shared_dir().join("reference/golden");
+    let dir = reference_dir().join("golden");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
         .filter_map(|e| e.ok().map(|e| e.path()))

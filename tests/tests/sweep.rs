@@ -7,7 +7,6 @@ use mazeswarm_core::MethodKind;
 use mazeswarm_sim::report::{self, Context};
 use mazeswarm_sim::stats::{self, Summary};
 use mazeswarm_sim::sweep::{self, RunRow, SweepConfig, Variant};
-use mazeswarm_tests::shared_dir;
 
 fn cfg(methods: &[MethodKind], agents: &[usize], runs: u32) -> SweepConfig {
     SweepConfig {
@@ -47,7 +46,7 @@ fn cu_new_and_nf_agree_with_the_paper_at_4_agents() {
     let c = cfg(&[MethodKind::CuNew, MethodKind::Nf], &[4], 150);
     let rows = run_with_threads(&c, 2);
     assert_eq!(rows.len(), 2 * 2 * 150);
-    let paper = stats::read_paper(&shared_dir().join("reference/paper-15x15.csv")).unwrap();
+    let paper = stats::builtin_paper();
     for method in ["cu_new", "nf"] {
         for p in [0.85, 0.15] {
             let xs: Vec<f64> = rows
@@ -172,7 +171,7 @@ fn the_report_has_every_output_and_can_be_rebuilt() {
         &c,
         &rows,
         &Context {
-            paper: Some(shared_dir().join("reference/paper-15x15.csv")),
+            paper: Some(report::PaperTable::builtin()),
             ..Context::default()
         },
     )

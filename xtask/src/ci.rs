@@ -1,8 +1,84 @@
 //! `cargo xtask ci`: every check, all run, all failures reported together.
+//!
+//! The checks run in a clean copy of the repository (the files git tracks or would track,
+//! as they are in the work tree) in a temporary directory with nothing beside it, so a test
+//! that reads a path outside the repository fails here as it would on a user's clone. The
+//! copy shares the build cache (`target/`) with the checkout. `--here` runs in place.
 
-use crate::util::{Failures, cargo, ensure_component, root, step};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::util::{Failures, cargo, ensure_component, output, root, step};
 
 pub fn run(args: &[String]) -> Result<(), Failures> {
+    if args.iter().any(|a| a == "--here") {
+        return run_here(args);
+    }
+    let rest: Vec<&String> = args.iter().filter(|a| *a != "--here").collect();
+    let copy = clean_copy(&root()).map_err(|e| vec![format!("clean copy: {e}")])?;
+    eprintln!(
+        "==> the checks run in a clean copy of the repository, {} (build cache shared)",
+        copy.display()
+    );
+    let ok = cargo()
+        .current_dir(&copy)
+        .args(["xtask", "ci", "--here"])
+        .args(rest)
+        .status()
+        .is_ok_and(|s| s.success());
+    if ok {
+        Ok(())
+    } else {
+        Err(vec![format!(
+            "the checks in the clean copy {} failed (listed above)",
+            copy.display()
+        )])
+    }
+}
+
+/// Copies the files git lists (tracked and untracked-but-not-ignored, as in the work tree)
+/// into `$TMPDIR/mazeswarm-ci/<name>`, and links the build caches back to the checkout's.
+fn clean_copy(root: &Path) -> Result<PathBuf, String> {
+    let list = output(Command::new("git").current_dir(root).args([
+        "ls-files",
+        "-z",
+        "--cached",
+        "--others",
+        "--exclude-standard",
+    ]))
+    .map_err(|e| format!("cannot list the repository's files with git: {e}"))?;
+    let base = std::env::temp_dir().join("mazeswarm-ci");
+    let name = root
+        .file_name()
+        .map_or_else(|| "mazeswarm".into(), |n| n.to_string_lossy().into_owned());
+    let dest = base.join(name);
+    if dest.exists() {
+        std::fs::remove_dir_all(&dest).map_err(|e| format!("{}: {e}", dest.display()))?;
+    }
+    for f in list.split('\0').filter(|f| !f.is_empty()) {
+        let from = root.join(f);
+        // A tracked file deleted in the work tree is not part of the copy.
+        if !from.is_file() {
+            continue;
+        }
+        let to = dest.join(f);
+        if let Some(dir) = to.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        std::fs::copy(&from, &to).map_err(|e| format!("{}: {e}", from.display()))?;
+    }
+    for cache in ["target", "firmware-example/target"] {
+        let real = root.join(cache);
+        std::fs::create_dir_all(&real).map_err(|e| format!("{}: {e}", real.display()))?;
+        std::os::unix::fs::symlink(&real, dest.join(cache))
+            .map_err(|e| format!("{}: {e}", dest.join(cache).display()))?;
+    }
+    Ok(dest)
+}
+
+fn run_here(args: &[String]) -> Result<(), Failures> {
+    let args: Vec<String> = args.iter().filter(|a| *a != "--here").cloned().collect();
+    let args = &args[..];
     let mut failures = Failures::new();
     for c in ["rustfmt", "clippy"] {
         if let Err(e) = ensure_component(c) {
@@ -32,8 +108,29 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
     step(
         &mut failures,
         "cargo test",
-        cargo().current_dir(&r).args(["test", "--workspace"]),
+        cargo()
+            .current_dir(&r)
+            .args(["test", "--workspace", "--no-fail-fast"]),
     );
+    // The examples are built by clippy and the tests; run them too, so they keep working.
+    for (pkg, example) in [
+        ("mazeswarm-core", "robot_world"),
+        ("mazeswarm-sim", "small_experiment"),
+    ] {
+        step(
+            &mut failures,
+            &format!("example {example}"),
+            cargo().current_dir(&r).args([
+                "run",
+                "--quiet",
+                "--release",
+                "-p",
+                pkg,
+                "--example",
+                example,
+            ]),
+        );
+    }
     step(
         &mut failures,
         "cargo doc",
@@ -65,9 +162,14 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
             step(
                 &mut failures,
                 "firmware: host tests of the robot layer",
-                cargo()
-                    .current_dir(&fw)
-                    .args(["test", "--target", &host, "--lib", "--tests"]),
+                cargo().current_dir(&fw).args([
+                    "test",
+                    "--target",
+                    &host,
+                    "--lib",
+                    "--tests",
+                    "--no-fail-fast",
+                ]),
             );
         }
         Err(e) => failures.push(e),

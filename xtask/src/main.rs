@@ -20,7 +20,8 @@ const HELP: &str = "\
 cargo xtask <command>
 
 Commands:
-  ci          format check, clippy (warnings denied), every test, docs, nostd, qemu, mem
+  ci          in a clean copy of the repository (--here: in place): format check, clippy
+              (warnings denied), every test (--no-fail-fast), docs, nostd, qemu, mem
   nostd       build mazeswarm-core for thumbv6m-none-eabi, thumbv7em-none-eabihf and
               riscv32imc-unknown-none-elf (installs missing targets with rustup)
   qemu        build the firmware for thumbv7m-none-eabi, run it on qemu-system-arm
