@@ -1,4 +1,4 @@
-//! The round loop of SPEC section 4 as a stepping API.
+//! The round loop of docs/model.md §4 as a stepping API.
 //!
 //! An [`Explorer`] owns the team's state, the method and the search scratch. The caller drives
 //! it one agent ([`Explorer::step_agent`]) or one round ([`Explorer::step_round`]) at a time

@@ -2,9 +2,9 @@
 //!
 //! The message model: each robot's observations of one turn reach the team with probability
 //! `1 - q`; otherwise they arrive one round late, at the start of that robot's next turn.
-//! Positions are always known (SPEC section 1). The team plans on what has reached it, so a
-//! robot never moves into a cell the team does not know to be free. Failed robots are the
-//! other fault: see [`Explorer::fail_agent`](crate::Explorer::fail_agent).
+//! Positions are always known (docs/model.md §1). The team plans on what has reached it, so a
+//! robot never moves into a cell the team does not know to be free (docs/model.md §10.5).
+//! Failed robots are the other fault: see [`Explorer::fail_agent`](crate::Explorer::fail_agent).
 
 use rand_core::Rng;
 

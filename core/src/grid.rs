@@ -189,7 +189,7 @@ pub enum Dir {
 }
 
 impl Dir {
-    /// The eight sensing rays, in the order of SPEC section 2.
+    /// The eight sensing rays, in the order of docs/model.md §2.
     pub const RAYS: [Dir; 8] = [
         Dir::N,
         Dir::S,

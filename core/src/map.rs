@@ -1,7 +1,7 @@
 //! The team's shared knowledge of the maze: each cell `Unknown`, `Free` or `Wall`, plus
 //! which cells hold an agent.
 //!
-//! The outer ring is known to be wall from the start (SPEC section 1). Counters of known and
+//! The outer ring is known to be wall from the start (docs/model.md §1). Counters of known and
 //! unknown interior cells are kept up to date so coverage is O(1).
 
 use crate::grid::{Cell, Dims, Grid, MAX_CELLS, Terrain};
@@ -170,7 +170,7 @@ impl<const CELLS: usize> KnownMap<CELLS> {
         self.unknown_interior == 0
     }
 
-    /// Unknown cells in row-major order (the set `U` of SPEC section 5).
+    /// Unknown cells in row-major order (the set `U` of docs/model.md §5.1).
     pub fn unknown_cells(&self) -> impl Iterator<Item = Cell> + '_ {
         self.dims.cells().filter(|&c| self.is_unknown(c))
     }

@@ -1,4 +1,4 @@
-//! The maze generator of SPEC section 7 and the placement of agents on distinct free cells.
+//! The maze generator of docs/model.md §7 and the placement of agents on distinct free cells.
 //!
 //! Generic over rand_core's [`Rng`]; the host seeds it with `Xoshiro256PlusPlus`.
 //!
@@ -22,7 +22,7 @@ pub const fn generated_side(n: usize) -> usize {
     2 * (n / 2) + 1
 }
 
-/// Generates a maze of about `rows x cols` with obstacle probability `p` (SPEC section 7).
+/// Generates a maze of about `rows x cols` with obstacle probability `p` (docs/model.md §7).
 pub fn generate<const CELLS: usize, R: Rng + ?Sized>(
     rows: usize,
     cols: usize,

@@ -1,4 +1,4 @@
-//! The metrics of SPEC section 4, read off an explorer and the true maze.
+//! The metrics of docs/metrics.md §1, read off an explorer and the true maze.
 
 use crate::explorer::{Explorer, StopReason};
 use crate::grid::Grid;

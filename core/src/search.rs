@@ -1,4 +1,4 @@
-//! Breadth-first distances on the planning grid and the path rules of SPEC section 3.
+//! Breadth-first distances on the planning grid and the path rules of docs/model.md §3.
 //!
 //! Unknown cells are passable (optimistic), known walls block, and other agents block when
 //! asked to. Distances are `u16` with [`INF`] for unreachable cells. Paths are rebuilt by
@@ -21,7 +21,7 @@ pub enum Blocking {
     NoAgents,
 }
 
-/// How a path is rebuilt from its goal (SPEC section 3).
+/// How a path is rebuilt from its goal (docs/model.md §3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PathRule {
     /// First neighbour one step closer in the order S, N, E, W.

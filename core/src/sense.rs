@@ -1,4 +1,4 @@
-//! Sensing (SPEC section 2) and the `Unex` count of unexplored cells in view (section 5).
+//! Sensing (docs/model.md §2) and the `Unex` count of unexplored cells in view (§5.2).
 //!
 //! The planner never reads the truth directly: it asks a [`World`] how far each of the eight
 //! rays sees, as a range sensor would answer. [`Grid`] is the simulated world.

@@ -83,7 +83,7 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
     }
 
     /// True when `agent` should keep its goal in a non-initial assignment: the goal is still
-    /// unknown (SPEC section 5).
+    /// unknown (docs/model.md §5.1).
     pub fn keeps_goal(&self, agent: AgentId, initial: bool) -> bool {
         !initial
             && self

@@ -25,11 +25,11 @@ enum Command {
     ///
     /// Example: mazeswarm run --method nf --agents 6 --obstacle-prob 0.15 --render
     Run(RunArgs),
-    /// Replay scenario files (reference/FORMAT.md); print one JSON line per file, in order.
+    /// Replay scenario files (docs/scenario-format.md); print one JSON line per file, in order.
     ///
-    /// Each line has name, method, rounds, cost, stopped, coverage, efficiency, trace, goals
-    /// (goal-based methods) and planning_s. A bad file is reported on stderr and the exit
-    /// status is 2.
+    /// Each line has name, method, rounds, cost, stopped, coverage, efficiency, the other
+    /// metrics, trace and goals (goal-based methods); docs/metrics.md §3 lists every field. A
+    /// bad file is reported on stderr and the exit status is 2.
     Replay {
         /// Scenario files.
         #[arg(required = true)]
@@ -40,7 +40,7 @@ enum Command {
     /// The paper's experiment: every method on the same generated mazes, in parallel, with
     /// statistics, Copeland ranking, plots and a report in --out.
     ///
-    /// The defaults are the paper's protocol (SPEC section 8): all seven methods, 15x15,
+    /// The defaults are the paper's protocol (docs/model.md §8): all seven methods, 15x15,
     /// agents 1,2,4,6,8,10, p 0.85 and 0.15, 1000 runs each, view range 2, lambda 0.2
     /// (cu_new) and 0.8 (cu_jgr). Example: mazeswarm sweep --runs 100 --out out/quick
     Sweep(SweepArgs),

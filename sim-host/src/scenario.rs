@@ -1,4 +1,4 @@
-//! Scenario files (`reference/FORMAT.md`): reading and checking them, with one-line errors
+//! Scenario files (`docs/scenario-format.md`): reading and checking them, with one-line errors
 //! that say what is wrong.
 
 use std::fmt;

@@ -232,7 +232,7 @@ pub struct RunResult {
     pub stopped: &'static str,
     /// Known interior / interior cells.
     pub coverage: f64,
-    /// Known interior cells / cost (SPEC section 4).
+    /// Known interior cells / cost (docs/metrics.md §1).
     pub efficiency: f64,
     /// All interior cells / cost (the published code's efficiency).
     pub published_efficiency: f64,

@@ -1,5 +1,5 @@
 //! Statistics of a sweep: per-group summaries with 95% confidence intervals, Copeland
-//! ranking (SPEC section 8), the paired comparison with cu_new, and the paper's table.
+//! ranking (docs/model.md §8), the paired comparison with cu_new, and the paper's table.
 
 use std::path::Path;
 
@@ -382,7 +382,7 @@ mod tests {
         assert_eq!(copeland(&[vec![1.0], vec![2.0]], true), vec![0.0, 1.0]);
     }
 
-    /// SPEC section 8: on the paper's averages cu_new ranks first on rounds, cost and
+    /// docs/model.md §8: on the paper's averages cu_new ranks first on rounds, cost and
     /// efficiency (12 of 12) and on exploration time (11.5, nf 10.5).
     #[test]
     fn the_papers_own_ranking() {

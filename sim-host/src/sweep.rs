@@ -1,4 +1,4 @@
-//! `mazeswarm sweep`: the paper's experiment (SPEC section 8) as a paired, parallel sweep.
+//! `mazeswarm sweep`: the paper's experiment (docs/model.md §8) as a paired, parallel sweep.
 //!
 //! Run `i` of a (size, p, agents) group uses the same maze and starts for every method,
 //! derived from the seed and the group alone, so methods are compared on identical scenarios

@@ -6,7 +6,7 @@ pub mod arbitrary;
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
-/// `../shared` beside the repository, or `$MAZESWARM_SHARED`.
+/// The directory that holds `reference/`: `$MAZESWARM_SHARED` if it is set, else the default below.
 pub fn shared_dir() -> PathBuf {
     if let Some(d) = std::env::var_os("MAZESWARM_SHARED") {
         return PathBuf::from(d);

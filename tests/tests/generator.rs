@@ -1,5 +1,5 @@
 //! The maze generator: deterministic per seed, a wall ring, every free cell reachable, and
-//! free-cell counts that match the published generator's (reference/FORMAT.md).
+//! free-cell counts that match the published generator's (docs/scenario-format.md §6).
 
 use mazeswarm_core::grid::Grid;
 use mazeswarm_core::maze::generate;
@@ -69,7 +69,8 @@ fn mean_free(p: f64, n: u64) -> f64 {
 
 #[test]
 fn free_cell_means_match_the_reference() {
-    // FORMAT.md: 15x15 mazes, 4000 each: p = 0.85 -> 118.32 (std 5.12), p = 0.15 -> 166.87.
+    // docs/scenario-format.md §6: 15x15 mazes, 4000 each: p = 0.85 -> 118.32 (std 5.12),
+    // p = 0.15 -> 166.87.
     let dense = mean_free(0.85, 2000);
     let open = mean_free(0.15, 2000);
     assert!((dense - 118.32).abs() <= 0.5, "p=0.85 mean {dense}");

@@ -1,4 +1,4 @@
-//! `cu_bso` — Bautin, Simonin and Charpillet 2011 (SPEC section 5).
+//! `cu_bso` — Bautin, Simonin and Charpillet 2011 (docs/model.md §5.6).
 //!
 //! Every round each agent takes the unknown cell for which the fewest other agents are
 //! closer, ties broken by its own smallest finite distance. Distances ignore agents; one

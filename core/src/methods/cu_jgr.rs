@@ -1,4 +1,4 @@
-//! `cu_jgr` — cost-utility of Julia, Gil and Reinoso 2012 (SPEC section 5).
+//! `cu_jgr` — cost-utility of Julia, Gil and Reinoso 2012 (docs/model.md §5.5).
 //!
 //! Each agent keeps its goal or takes the reachable unknown cell with the greatest
 //! `Unex(a) / (pi R^2) - lambda * L(a) / Lmax`, where `L` is the distance plus one. Path: LEX.

@@ -1,4 +1,4 @@
-//! `cu_mnm` — cost-utility of Marjovi et al. 2009 (SPEC section 5).
+//! `cu_mnm` — cost-utility of Marjovi et al. 2009 (docs/model.md §5.4).
 //!
 //! Among the nearest unknown cells, an agent takes the first with the greatest sum of
 //! Manhattan distances to the *other* agents. Its shortest path breaks ties at random with the

@@ -1,4 +1,4 @@
-//! `cu_new` — the paper's method, New-CU-DIFFGOAL-PATH (SPEC section 5).
+//! `cu_new` — the paper's method, New-CU-DIFFGOAL-PATH (docs/model.md §5.8).
 //!
 //! Among the nearest cells still free to be chosen, an agent takes the one with the best
 //! normalised sum of Manhattan distances to the whole team plus `lambda` times the unexplored

@@ -1,4 +1,4 @@
-//! `flood_fill` — the flood-fill baseline (SPEC section 5).
+//! `flood_fill` — the flood-fill baseline (docs/model.md §5.7).
 //!
 //! Every round each agent takes the first unknown cell at its smallest distance with agents
 //! not blocking (the first unknown cell if none is reachable). Path: rule NSWE.

@@ -1,4 +1,4 @@
-//! `hedac` — the heat-equation-driven field of Crnkovic, Ivic and Zovko 2023 (SPEC section 6).
+//! `hedac` — the heat-equation-driven field of Crnkovic, Ivic and Zovko 2023 (docs/model.md §6).
 //!
 //! At the start of each round a field `u` is relaxed with Jacobi sweeps from zero; unknown
 //! cells are its sources. Each agent then steps to the free or unknown, unoccupied neighbour

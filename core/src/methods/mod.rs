@@ -66,7 +66,7 @@ pub trait Method<const CELLS: usize, const AGENTS: usize> {
 }
 
 /// The first step on the `rule` path from `agent` to its goal, on the planning grid where
-/// other agents block (SPEC section 3).
+/// other agents block (docs/model.md §3).
 pub fn goal_step<const CELLS: usize, const AGENTS: usize>(
     team: &Team<CELLS, AGENTS>,
     agent: AgentId,
@@ -168,7 +168,7 @@ impl FromStr for MethodKind {
     }
 }
 
-/// Parameters of the methods (SPEC sections 5 and 6).
+/// Parameters of the methods (docs/model.md §5 and §6).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
     /// Lambda of cu_new and cu_jgr; `None` takes the method's default.

@@ -1,4 +1,4 @@
-//! `nf` — nearest frontier (Yamauchi 1998), SPEC section 5.
+//! `nf` — nearest frontier (Yamauchi 1998), docs/model.md §5.3.
 //!
 //! Each agent in order keeps its goal, or takes the first unknown cell (row-major) at the
 //! smallest finite distance. Path: rule LEX.
