@@ -32,6 +32,14 @@ enum HwError {
     Bumper { agent: AgentId, at: (usize, usize) },
 }
 
+impl std::fmt::Display for HwError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            HwError::Bumper { agent, at } => write!(f, "robot {agent} bumped into {at:?}"),
+        }
+    }
+}
+
 /// The robots' hardware: sensors that measure free cells along a ray, and drives.
 struct Hardware {
     dims: Dims,
@@ -107,11 +115,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     planner
         .begin(&mut hw)
-        .map_err(|e| format!("first sensing: {e:?}"))?;
+        .map_err(|e| format!("first sensing: {e}"))?;
     let stop = loop {
         match planner
             .step_agent(&mut hw)
-            .map_err(|e| format!("round {}: {e:?}", planner.rounds()))?
+            .map_err(|e| format!("round {}: {e}", planner.rounds()))?
         {
             Step::Finished(reason) => break reason,
             Step::Moved { .. } | Step::Stayed { .. } => {}

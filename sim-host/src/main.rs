@@ -67,8 +67,24 @@ enum Command {
     Bench(BenchCommand),
 }
 
+/// A named experiment: its methods, sizes, agents, densities, lambdas and runs.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum Preset {
+    /// The paper's experiment (the defaults of the flags).
+    Paper,
+    /// cu_new with lambda 0, 0.1, 0.2, 0.3, 0.5, 0.8, 1 on 15, 31, 63 and 127, p 0.15, 0.5
+    /// and 0.85, 2, 4, 8 and 16 agents; 2000 runs per group on 15x15, 600 on 31x31, 200 on
+    /// 63x63, 60 on 127x127 (see docs/results/lambda-study).
+    LambdaStudy,
+}
+
 #[derive(Args, Debug)]
 struct SweepArgs {
+    /// A named experiment instead of --methods, --sizes, --agents, --obstacle-probs,
+    /// --lambdas, --jgr-lambda and --runs (which may then not be given); --seed, --out,
+    /// --shard, --threads, --timing, faults and --energy still apply.
+    #[arg(long, value_enum)]
+    preset: Option<Preset>,
     /// Methods, comma-separated, in the order of every table (Copeland ties go to the first).
     #[arg(long, value_delimiter = ',', value_parser = parse_method,
           default_value = "cu_new,nf,cu_mnm,cu_jgr,cu_bso,flood_fill,hedac")]
@@ -595,12 +611,43 @@ fn cmd_sweep(a: SweepArgs) -> anyhow::Result<()> {
             }),
         }
     }
+    let protocol = match a.preset {
+        None => SweepConfig {
+            variants,
+            sizes: a.sizes.iter().map(|&s| usize::from(s)).collect(),
+            agents: a.agents.iter().map(|&s| usize::from(s)).collect(),
+            obstacle_probs: a.obstacle_probs.clone(),
+            runs: a.runs,
+            ..SweepConfig::paper()
+        },
+        Some(preset) => {
+            let defaults = SweepConfig::paper();
+            let given = [
+                ("--methods", variants != defaults.variants),
+                ("--sizes", a.sizes != [15]),
+                ("--agents", a.agents != [1, 2, 4, 6, 8, 10]),
+                (
+                    "--obstacle-probs",
+                    a.obstacle_probs != defaults.obstacle_probs,
+                ),
+                ("--runs", a.runs != defaults.runs),
+            ];
+            if let Some((flag, _)) = given.iter().find(|g| g.1) {
+                anyhow::bail!("--preset fixes the protocol: leave out {flag}");
+            }
+            match preset {
+                Preset::Paper => defaults,
+                Preset::LambdaStudy => SweepConfig::lambda_study(),
+            }
+        }
+    };
     let cfg = SweepConfig {
-        variants,
-        sizes: a.sizes.iter().map(|&s| usize::from(s)).collect(),
-        agents: a.agents.iter().map(|&s| usize::from(s)).collect(),
-        obstacle_probs: a.obstacle_probs.clone(),
-        runs: a.runs,
+        variants: protocol.variants,
+        sizes: protocol.sizes,
+        agents: protocol.agents,
+        obstacle_probs: protocol.obstacle_probs,
+        runs: protocol.runs,
+        runs_by_size: protocol.runs_by_size,
         view_range: a.view_range,
         seed: a.seed,
         timing: a.timing == "on",

@@ -8,6 +8,7 @@ use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One line of a panel: a label and `(x, mean, low, high)` points.
 pub type Line = (String, Vec<(f64, f64, f64, f64)>);
@@ -312,4 +313,131 @@ pub fn loglog(
         }
     }
     both(base, (900, 640), &F(title, x_label, y_label, lines))
+}
+
+/// The viridis colour scale at `t` in 0..=1 (yellow to dark violet), from five stops.
+fn viridis(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (253.0, 231.0, 37.0),
+        (94.0, 201.0, 98.0),
+        (33.0, 145.0, 140.0),
+        (59.0, 82.0, 139.0),
+        (68.0, 1.0, 84.0),
+    ];
+    let x = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let m = |p: f64, q: f64| (p + (q - p) * f).round() as u8;
+    RGBColor(m(a.0, b.0), m(a.1, b.1), m(a.2, b.2))
+}
+
+/// One cell of a heat map: its value (colour, on a 0..=1 scale of `range`) and its text.
+pub type HeatCell = Option<(f64, String)>;
+
+/// A heat map: `cells[row][col]`, with row and column labels, as `base.png` and `base.svg`.
+/// Colours run over the viridis scale, yellow (low) to violet (high), over `range`; text is
+/// drawn in each cell.
+pub fn heatmap(
+    base: &Path,
+    title: &str,
+    (row_labels, col_labels): (&[String], &[String]),
+    col_title: &str,
+    cells: &[Vec<HeatCell>],
+    range: (f64, f64),
+) -> Result<(), String> {
+    struct F<'a> {
+        title: &'a str,
+        rows: &'a [String],
+        cols: &'a [String],
+        col_title: &'a str,
+        cells: &'a [Vec<HeatCell>],
+        range: (f64, f64),
+    }
+    impl Figure for F<'_> {
+        fn draw<DB: DrawingBackend>(&self, a: &DrawingArea<DB, Shift>) -> Result<(), String> {
+            let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+            let (w, h) = a.dim_in_pixel();
+            let (left, top, bottom) = (170i32, 70i32, 50i32);
+            let n_rows = self.rows.len().max(1) as i32;
+            let n_cols = self.cols.len().max(1) as i32;
+            let cw = (w as i32 - left - 20) / n_cols;
+            let ch = (h as i32 - top - bottom) / n_rows;
+            let text = |s: &str, size: i32, x: i32, y: i32, pos: Pos| {
+                Text::new(
+                    s.to_owned(),
+                    (x, y),
+                    ("sans-serif", size).into_font().color(&BLACK).pos(pos),
+                )
+            };
+            let centre = Pos::new(HPos::Center, VPos::Center);
+            a.draw(&text(self.title, 20, w as i32 / 2, 22, centre))
+                .map_err(e)?;
+            a.draw(&text(
+                self.col_title,
+                16,
+                left + cw * n_cols / 2,
+                h as i32 - 18,
+                centre,
+            ))
+            .map_err(e)?;
+            for (j, c) in self.cols.iter().enumerate() {
+                let x = left + cw * j as i32 + cw / 2;
+                a.draw(&text(c, 16, x, top - 14, centre)).map_err(e)?;
+            }
+            let (lo, hi) = self.range;
+            for (i, r) in self.rows.iter().enumerate() {
+                let y = top + ch * i as i32;
+                a.draw(&text(
+                    r,
+                    15,
+                    left - 10,
+                    y + ch / 2,
+                    Pos::new(HPos::Right, VPos::Center),
+                ))
+                .map_err(e)?;
+                for (j, cell) in self.cells.get(i).into_iter().flatten().enumerate() {
+                    let x = left + cw * j as i32;
+                    let (fill, label) = match cell {
+                        Some((v, s)) => {
+                            let t = if hi > lo {
+                                ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+                            } else {
+                                0.5
+                            };
+                            (viridis(t), s.as_str())
+                        }
+                        None => (RGBColor(235, 235, 235), "-"),
+                    };
+                    a.draw(&Rectangle::new(
+                        [(x + 1, y + 1), (x + cw - 1, y + ch - 1)],
+                        fill.filled(),
+                    ))
+                    .map_err(e)?;
+                    let dark = u32::from(fill.0) + u32::from(fill.1) + u32::from(fill.2) < 360;
+                    let ink = if dark { WHITE } else { BLACK };
+                    a.draw(&Text::new(
+                        label.to_owned(),
+                        (x + cw / 2, y + ch / 2),
+                        ("sans-serif", 15).into_font().color(&ink).pos(centre),
+                    ))
+                    .map_err(e)?;
+                }
+            }
+            Ok(())
+        }
+    }
+    let h = 130 + 34 * row_labels.len() as u32;
+    both(
+        base,
+        (760, h),
+        &F {
+            title,
+            rows: row_labels,
+            cols: col_labels,
+            col_title,
+            cells,
+            range,
+        },
+    )
 }

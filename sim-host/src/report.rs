@@ -89,7 +89,7 @@ pub fn report(dir: &Path, cfg: &SweepConfig, rows: &[RunRow], ctx: &Context) -> 
     let plots = dir.join("plots");
     std::fs::create_dir_all(&plots).map_err(io(&plots))?;
     let figures = draw(&plots, cfg, &summary, &copeland, rows)?;
-    let md = markdown(
+    let mut md = markdown(
         cfg,
         rows,
         &summary,
@@ -98,6 +98,9 @@ pub fn report(dir: &Path, cfg: &SweepConfig, rows: &[RunRow], ctx: &Context) -> 
         &figures,
         ctx,
     );
+    if let Some(section) = crate::lambda::section(&plots, cfg, rows)? {
+        md.push_str(&section);
+    }
     let p = dir.join("report.md");
     write_atomic(&p, md.as_bytes()).map_err(io(&p))
 }
@@ -341,10 +344,15 @@ fn markdown(
         join(cfg.obstacle_probs.iter())
     );
     let _ = writeln!(md, "| agents | {} |", join(cfg.agents.iter()));
+    let runs = cfg
+        .sizes
+        .iter()
+        .map(|&s| format!("{} ({s}x{s})", cfg.runs_for(s)))
+        .collect::<Vec<_>>()
+        .join(", ");
     let _ = writeln!(
         md,
-        "| runs per group | {} (paired: run i of a group is the same maze and starts for every method) |",
-        cfg.runs
+        "| runs per group | {runs} (paired: run i of a group is the same maze and starts for every method) |"
     );
     let _ = writeln!(md, "| view range | {} |", cfg.view_range);
     let _ = writeln!(md, "| seed | {} |", cfg.seed);
@@ -659,7 +667,7 @@ fn paired_section(md: &mut String, cfg: &SweepConfig, rows: &[RunRow]) {
     let key = |r: &RunRow| (r.size, r.obstacle_prob.to_bits(), r.agents, r.run);
     let base_rounds: BTreeMap<_, u32> = rows
         .iter()
-        .filter(|r| r.method == base.method.name() && r.lambda == base.lambda)
+        .filter(|r| r.fault == "none" && r.method == base.method.name() && r.lambda == base.lambda)
         .map(|r| (key(r), r.rounds))
         .collect();
     let mut lines = String::new();
@@ -667,7 +675,10 @@ fn paired_section(md: &mut String, cfg: &SweepConfig, rows: &[RunRow]) {
         for &p in &cfg.obstacle_probs {
             let (mut win, mut tie, mut loss) = (0, 0, 0);
             for r in rows.iter().filter(|r| {
-                r.method == v.method.name() && r.lambda == v.lambda && r.obstacle_prob == p
+                r.fault == "none"
+                    && r.method == v.method.name()
+                    && r.lambda == v.lambda
+                    && r.obstacle_prob == p
             }) {
                 if let Some(&b) = base_rounds.get(&key(r)) {
                     match r.rounds.cmp(&b) {

@@ -75,6 +75,10 @@ pub struct SweepConfig {
     /// The energy prices of `energy_j`.
     #[serde(default)]
     pub energy: crate::energy::Prices,
+    /// Runs per group for these sizes instead of `runs` (larger mazes vary less from run
+    /// to run, so fewer runs give the same confidence).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub runs_by_size: Vec<(usize, u32)>,
 }
 
 impl SweepConfig {
@@ -99,7 +103,38 @@ impl SweepConfig {
             shard: None,
             faults: Vec::new(),
             energy: crate::energy::Prices::default(),
+            runs_by_size: Vec::new(),
         }
+    }
+
+    /// The lambda study (`sweep --preset lambda-study`): cu_new with lambda 0, 0.1, 0.2,
+    /// 0.3, 0.5, 0.8 and 1 on sizes 15, 31, 63 and 127, p 0.15, 0.5 and 0.85, 2, 4, 8 and 16
+    /// agents, paired across lambdas. Runs per group fall with the size, as the runs' spread
+    /// does (see docs/results/lambda-study).
+    pub fn lambda_study() -> SweepConfig {
+        SweepConfig {
+            variants: [0.0, 0.1, 0.2, 0.3, 0.5, 0.8, 1.0]
+                .into_iter()
+                .map(|l| Variant {
+                    method: MethodKind::CuNew,
+                    lambda: Some(l),
+                })
+                .collect(),
+            sizes: vec![15, 31, 63, 127],
+            agents: vec![2, 4, 8, 16],
+            obstacle_probs: vec![0.15, 0.5, 0.85],
+            runs: 2000,
+            runs_by_size: vec![(31, 600), (63, 200), (127, 60)],
+            ..SweepConfig::paper()
+        }
+    }
+
+    /// Runs per group of maze side `size`.
+    pub fn runs_for(&self, size: usize) -> u32 {
+        self.runs_by_size
+            .iter()
+            .find(|&&(s, _)| s == size)
+            .map_or(self.runs, |&(_, r)| r)
     }
 
     /// The fault conditions, the fault-free one first.
@@ -133,20 +168,23 @@ impl SweepConfig {
         g
     }
 
-    /// The runs this configuration (or shard) holds.
-    pub fn run_indices(&self) -> Vec<u32> {
+    /// The runs this configuration (or shard) holds of a group of maze side `size`.
+    pub fn run_indices(&self, size: usize) -> Vec<u32> {
+        let runs = self.runs_for(size);
         match self.shard {
-            Some((k, n)) => (0..self.runs).filter(|i| i % n == k - 1).collect(),
-            None => (0..self.runs).collect(),
+            Some((k, n)) => (0..runs).filter(|i| i % n == k - 1).collect(),
+            None => (0..runs).collect(),
         }
     }
 
     /// Number of explorations.
     pub fn len(&self) -> usize {
-        self.groups().len()
+        self.groups()
+            .iter()
+            .map(|g| self.run_indices(g.size).len())
+            .sum::<usize>()
             * self.conditions().len()
             * self.variants.len()
-            * self.run_indices().len()
     }
 
     /// True if there is nothing to run.
@@ -277,11 +315,10 @@ pub type SweepError = String;
 /// Runs the sweep; `progress` is called after every exploration.
 pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow>, SweepError> {
     let groups = cfg.groups();
-    let runs = cfg.run_indices();
     // Mazes first (one per group and run), checked before any exploration.
     let mut tasks = Vec::new();
     for g in &groups {
-        for &r in &runs {
+        for r in cfg.run_indices(g.size) {
             tasks.push((*g, r));
         }
     }
@@ -354,8 +391,12 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
         })
         .collect::<Result<_, SweepError>>()?;
     // Group by group, then fault condition and variant, then run: the order of the tables.
-    let n_runs = runs.len();
-    rows.sort_by_key(|&(i, v, _)| (i / n_runs, v, i % n_runs));
+    // Scenarios are in group order, so the scenario index orders the groups.
+    let group_of = |i: usize| {
+        let g = &scenarios[i].0;
+        groups.iter().position(|h| h == g).unwrap_or(usize::MAX)
+    };
+    rows.sort_by_cached_key(|&(i, v, ref r)| (group_of(i), v, r.run));
     Ok(rows.into_iter().map(|(_, _, r)| r).collect())
 }
 
@@ -502,7 +543,7 @@ mod tests {
             .flat_map(|k| {
                 let mut c = cfg.clone();
                 c.shard = Some((k, 3));
-                c.run_indices()
+                c.run_indices(15)
             })
             .collect();
         let mut sorted = all.clone();

@@ -3,7 +3,7 @@
 //! The checks run in a clean copy of the repository (the files git tracks or would track,
 //! as they are in the work tree) in a temporary directory with nothing beside it, so a test
 //! that reads a path outside the repository fails here as it would on a user's clone. The
-//! copy shares the build cache (`target/`) with the checkout. `--here` runs in place.
+//! copy keeps its build cache in `target/ci-copy/` of the checkout. `--here` runs in place.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -17,7 +17,7 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
     let rest: Vec<&String> = args.iter().filter(|a| *a != "--here").collect();
     let copy = clean_copy(&root()).map_err(|e| vec![format!("clean copy: {e}")])?;
     eprintln!(
-        "==> the checks run in a clean copy of the repository, {} (build cache shared)",
+        "==> the checks run in a clean copy of the repository, {} (build cache in target/ci-copy)",
         copy.display()
     );
     let ok = cargo()
@@ -37,7 +37,7 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
 }
 
 /// Copies the files git lists (tracked and untracked-but-not-ignored, as in the work tree)
-/// into `$TMPDIR/mazeswarm-ci/<name>`, and links the build caches back to the checkout's.
+/// into `$TMPDIR/mazeswarm-ci/<name>`, with its build caches kept in the checkout's target.
 fn clean_copy(root: &Path) -> Result<PathBuf, String> {
     let list = output(Command::new("git").current_dir(root).args([
         "ls-files",
@@ -67,8 +67,11 @@ fn clean_copy(root: &Path) -> Result<PathBuf, String> {
         }
         std::fs::copy(&from, &to).map_err(|e| format!("{}: {e}", from.display()))?;
     }
+    // The copy's build caches live inside the checkout's, but apart from them: cargo names
+    // a workspace's artifacts by paths relative to the workspace, so the copy and the
+    // checkout would overwrite each other's files and leave stale ones fresh.
     for cache in ["target", "firmware-example/target"] {
-        let real = root.join(cache);
+        let real = root.join(cache).join("ci-copy");
         std::fs::create_dir_all(&real).map_err(|e| format!("{}: {e}", real.display()))?;
         std::os::unix::fs::symlink(&real, dest.join(cache))
             .map_err(|e| format!("{}: {e}", dest.join(cache).display()))?;
