@@ -5,6 +5,7 @@
 
 pub mod bench;
 pub mod energy;
+pub mod gif;
 pub mod scenario;
 pub mod sim;
 

@@ -7,8 +7,9 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use mazeswarm_core::MethodKind;
 use mazeswarm_core::methods::Params;
-use mazeswarm_sim::replay_line;
-use mazeswarm_sim::sim::{FieldType, Maze, MethodSpec, Record, simulate};
+use mazeswarm_sim::sim::{
+    FieldType, Maze, MethodSpec, Record, RoundHook, RoundView, replay_line_with, simulate,
+};
 
 /// Multi-robot exploration of unknown mazes: the SETN 2024 cost-utility method (cu_new) and
 /// its six baselines, on the same no_std planner that runs on a robot.
@@ -30,11 +31,7 @@ enum Command {
     /// Each line has name, method, rounds, cost, stopped, coverage, efficiency, the other
     /// metrics, trace and goals (goal-based methods); docs/metrics.md §3 lists every field. A
     /// bad file is reported on stderr and the exit status is 2.
-    Replay {
-        /// Scenario files.
-        #[arg(required = true)]
-        files: Vec<PathBuf>,
-    },
+    Replay(ReplayArgs),
     /// Print a generated maze (one row per line), or a whole scenario with --agents.
     Maze(MazeArgs),
     /// The paper's experiment: every method on the same generated mazes, in parallel, with
@@ -63,8 +60,55 @@ enum Command {
         paper: PaperArg,
     },
     /// Measurements behind BENCHMARKS.md (Markdown on stdout).
-    #[command(subcommand)]
+    #[command(subcommand, subcommand_required = true, arg_required_else_help = false)]
     Bench(BenchCommand),
+}
+
+#[derive(Args, Debug)]
+struct ReplayArgs {
+    /// Scenario files.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Show the known map round by round, as `run --render` does, on stderr (stdout carries
+    /// the JSON lines).
+    #[arg(long)]
+    render: bool,
+    #[command(flatten)]
+    gif: GifArgs,
+}
+
+#[derive(Args, Debug, Clone)]
+struct GifArgs {
+    /// Write an animated GIF of the run to FILE: the known map (light grey unknown, white
+    /// free, dark wall), each agent as a disc in its own colour and its goal as a square of
+    /// that colour, one frame per round after the initial one, titled with method, round and
+    /// coverage. `replay` takes exactly one scenario file with it.
+    #[arg(long, value_name = "FILE")]
+    gif: Option<PathBuf>,
+    /// Side of a maze cell in the GIF, pixels (2..=64).
+    #[arg(long, default_value_t = 16, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u16).range(2..=64), requires = "gif")]
+    gif_cell: u16,
+    /// Delay between GIF frames, milliseconds (20..=60000); the last frame stays four times
+    /// as long.
+    #[arg(long, default_value_t = 200, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u16).range(20..=60000), requires = "gif")]
+    gif_delay: u16,
+}
+
+impl GifArgs {
+    fn writer(&self) -> anyhow::Result<Option<mazeswarm_sim::gif::GifWriter>> {
+        let Some(path) = &self.gif else {
+            return Ok(None);
+        };
+        let opts = mazeswarm_sim::gif::GifOptions {
+            cell: self.gif_cell,
+            delay_ms: self.gif_delay,
+        };
+        mazeswarm_sim::gif::GifWriter::create(path, opts)
+            .map(Some)
+            .map_err(anyhow::Error::msg)
+    }
 }
 
 #[derive(Args, Debug)]
@@ -74,51 +118,51 @@ struct SweepArgs {
           default_value = "cu_new,nf,cu_mnm,cu_jgr,cu_bso,flood_fill,hedac")]
     methods: Vec<MethodKind>,
     /// Maze sides, comma-separated (5..=255; generated as 2*floor(n/2)+1).
-    #[arg(long, value_delimiter = ',', default_value = "15", value_parser = clap::value_parser!(u16).range(5..=255))]
+    #[arg(long, value_delimiter = ',', default_value = "15", allow_negative_numbers = true, value_parser = parse_size)]
     sizes: Vec<u16>,
     /// Team sizes, comma-separated (1..=64).
-    #[arg(long, value_delimiter = ',', default_value = "1,2,4,6,8,10", value_parser = clap::value_parser!(u16).range(1..=64))]
+    #[arg(long, value_delimiter = ',', default_value = "1,2,4,6,8,10", allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
     agents: Vec<u16>,
     /// Obstacle probabilities, comma-separated, each in [0, 1].
-    #[arg(long, value_delimiter = ',', default_value = "0.85,0.15", value_parser = parse_prob)]
+    #[arg(long, value_delimiter = ',', default_value = "0.85,0.15", allow_negative_numbers = true, value_parser = parse_prob)]
     obstacle_probs: Vec<f64>,
     /// Runs per (size, p, agents) group.
-    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    #[arg(long, default_value_t = 1000, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
     runs: u32,
     /// Lambdas of cu_new, comma-separated: several make a lambda sweep (rounds against lambda).
-    #[arg(long, value_delimiter = ',', default_value = "0.2", value_parser = parse_lambda)]
+    #[arg(long, value_delimiter = ',', default_value = "0.2", allow_negative_numbers = true, value_parser = parse_lambda)]
     lambdas: Vec<f64>,
     /// Lambda of cu_jgr.
-    #[arg(long, default_value_t = 0.8, value_parser = parse_lambda)]
+    #[arg(long, default_value_t = 0.8, allow_negative_numbers = true, value_parser = parse_lambda)]
     jgr_lambda: f64,
     /// View range R.
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..))]
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true, value_parser = clap::value_parser!(u8).range(1..))]
     view_range: u8,
     /// Base seed: mazes and starts derive from it and the group, the same for every method.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = parse_seed)]
     seed: u64,
     /// Output directory.
     #[arg(long, default_value = "out/sweep")]
     out: PathBuf,
     /// Run only shard K of N (1-based): the runs i with i % N == K - 1. Join with `merge`.
-    #[arg(long, value_parser = parse_shard)]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_shard)]
     shard: Option<(u32, u32)>,
     /// Measure planning time (off: the timing columns are blank and outputs are
     /// byte-identical for a seed, whatever the threads).
     #[arg(long, default_value = "on", value_parser = ["on", "off"])]
     timing: String,
     /// Worker threads (default: one per core).
-    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=1024))]
     threads: Option<u16>,
     #[command(flatten)]
     paper: PaperArg,
     #[command(flatten)]
     energy: EnergyArg,
     /// Fault settings besides the fault-free one: agent 0 fails at each of these rounds.
-    #[arg(long, value_delimiter = ',', value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
     fail_rounds: Vec<u32>,
     /// Fault settings: message loss probabilities (observations a round late).
-    #[arg(long, value_delimiter = ',', value_parser = parse_prob)]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = parse_prob)]
     loss_probs: Vec<f64>,
 }
 
@@ -172,26 +216,26 @@ enum BenchCommand {
         #[arg(long, value_name = "DIR")]
         goldens: Option<PathBuf>,
         /// Replays of each golden file.
-        #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, default_value_t = 20, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
         repeats: u32,
         /// Generated mazes per (method, p, agents) cell.
-        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, default_value_t = 200, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
         runs: u32,
     },
     /// Time per agent step of every method against the number of cells (large maps), as a
     /// table on stdout and a log-log plot.
     Scaling {
         /// Maze sides (5..=255).
-        #[arg(long, value_delimiter = ',', default_value = "15,31,63,127,255", value_parser = clap::value_parser!(u16).range(5..=255))]
+        #[arg(long, value_delimiter = ',', default_value = "15,31,63,127,255", allow_negative_numbers = true, value_parser = parse_size)]
         sizes: Vec<u16>,
         /// Agents (1..=64).
-        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u16).range(1..=64))]
+        #[arg(long, default_value_t = 16, allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
         agents: u16,
         /// Obstacle probability.
-        #[arg(long, default_value_t = 0.85, value_parser = parse_prob)]
+        #[arg(long, default_value_t = 0.85, allow_negative_numbers = true, value_parser = parse_prob)]
         obstacle_prob: f64,
         /// Generated mazes per method and size.
-        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, default_value_t = 2, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
         runs: u32,
         /// Where to write the plot (PNG and SVG; the extension is added).
         #[arg(long, default_value = "out/scaling")]
@@ -204,21 +248,21 @@ enum BenchCommand {
         #[arg(long, value_name = "DIR")]
         goldens: Option<PathBuf>,
         /// Generated mazes per density.
-        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, default_value_t = 200, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
         runs: u32,
     },
 }
 
 #[derive(Args, Debug, Clone)]
 struct MazeOpts {
-    /// Side of the maze; generated mazes are 2*floor(size/2)+1 cells wide (3..=255).
-    #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u16).range(3..=255))]
+    /// Side of the maze; generated mazes are 2*floor(size/2)+1 cells wide (5..=255).
+    #[arg(long, default_value_t = 15, allow_negative_numbers = true, value_parser = parse_size)]
     size: u16,
     /// Obstacle probability p in [0, 1]: 0.85 gives corridors, 0.15 an almost open room.
     #[arg(long, default_value_t = 0.85, allow_negative_numbers = true, value_parser = parse_prob)]
     obstacle_prob: f64,
     /// Seed of the maze and the starts.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = parse_seed)]
     seed: u64,
 }
 
@@ -230,15 +274,15 @@ struct RunArgs {
     #[command(flatten)]
     maze: MazeOpts,
     /// Number of agents (1..=64).
-    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u16).range(1..=64))]
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
     agents: u16,
     /// View range R in cells (1..=255, at most the maze's side).
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(1..))]
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true, value_parser = clap::value_parser!(u8).range(1..))]
     view_range: u8,
     #[command(flatten)]
     params: ParamArgs,
-    /// Show the known map round by round (unknown '?', free '.', wall '#', agents 0-9a-z,
-    /// goals '*').
+    /// Show the known map round by round (unknown '?' or '~', free '.', wall '#', agents
+    /// 0-9a-z, goals '*'); on stderr with --json, so that stdout stays one JSON line.
     #[arg(long)]
     render: bool,
     /// Print the result as one JSON line instead of text.
@@ -248,16 +292,18 @@ struct RunArgs {
     faults: FaultArgs,
     #[command(flatten)]
     energy: EnergyArg,
+    #[command(flatten)]
+    gif: GifArgs,
 }
 
 #[derive(Args, Debug, Clone, Copy)]
 struct FaultArgs {
     /// A robot fails: AGENT@ROUND (0-based agent; it does not act from that round on and
     /// stays as an obstacle).
-    #[arg(long, value_parser = parse_fail)]
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_fail)]
     fail: Option<(usize, u32)>,
     /// Probability per robot and turn that its observations reach the team a round late.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_prob)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse_prob)]
     loss_prob: f64,
 }
 
@@ -287,14 +333,14 @@ struct ParamArgs {
     /// HEDAC's alpha (> 0).
     #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = parse_alpha)]
     hedac_alpha: f64,
-    /// HEDAC's Jacobi sweeps per round.
-    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(0..=100_000))]
+    /// HEDAC's Jacobi sweeps per round (1..=100000).
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     hedac_iterations: u32,
     /// HEDAC's field number type.
     #[arg(long, value_enum, default_value_t = FieldType::F64)]
     hedac_field: FieldType,
     /// Seed of a method's own random source (cu_mnm's path ties).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = parse_seed)]
     method_seed: u64,
 }
 
@@ -314,7 +360,7 @@ struct MazeArgs {
     #[command(flatten)]
     maze: MazeOpts,
     /// Print a whole scenario with this many agents placed on distinct free cells (1..=64).
-    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=64))]
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
     agents: Option<u16>,
     /// The scenario's method (with --agents).
     #[arg(long, default_value = "cu_new", value_parser = parse_method)]
@@ -323,6 +369,41 @@ struct MazeArgs {
 
 fn parse_method(s: &str) -> Result<MethodKind, String> {
     s.parse::<MethodKind>().map_err(|e| e.to_string())
+}
+
+/// The smallest maze side: a generated 5x5 maze always has free cells, a 3x3 one none.
+const MIN_SIZE: u16 = 5;
+
+fn parse_size(s: &str) -> Result<u16, String> {
+    let n: i64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a whole number"))?;
+    let side = |n: i64| 2 * (n / 2) + 1;
+    match n {
+        5..=255 => Ok(n as u16),
+        ..0 => Err(format!("{n} is negative; the smallest size is {MIN_SIZE}")),
+        0..=3 => Err(format!(
+            "{n} is too small: a {0}x{0} maze has no free cell; the smallest size is {MIN_SIZE}",
+            side(n)
+        )),
+        4 => Err(format!(
+            "4 would make the same 5x5 maze as 5 (sides are odd); the smallest size is {MIN_SIZE}"
+        )),
+        _ => Err(format!("{n} is not in {MIN_SIZE}..=255")),
+    }
+}
+
+fn parse_seed(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    match t.parse::<u64>() {
+        Ok(n) => Ok(n),
+        Err(_) if t.starts_with('-') && t[1..].parse::<u64>().is_ok() => Err(format!(
+            "{t} is negative: seeds are whole numbers in 0..={}",
+            u64::MAX
+        )),
+        Err(_) => Err(format!("{t:?} is not a whole number in 0..={}", u64::MAX)),
+    }
 }
 
 fn parse_prob(s: &str) -> Result<f64, String> {
@@ -358,16 +439,13 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) => {
-            // One line naming the problem, as for every other bad input.
-            let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            eprintln!("mazeswarm: {}", first.trim_start_matches("error: "));
+            eprint!("{}", usage_error(&e));
             return ExitCode::from(2);
         }
     };
     let result = match cli.command {
         Command::Run(a) => cmd_run(a),
-        Command::Replay { files } => return cmd_replay(&files),
+        Command::Replay(a) => return cmd_replay(&a),
         Command::Maze(a) => cmd_maze(a),
         Command::Sweep(a) => cmd_sweep(a),
         Command::Merge { dirs, out, paper } => cmd_merge(&dirs, &out, &paper),
@@ -430,6 +508,63 @@ fn main() -> ExitCode {
     }
 }
 
+/// What to print for a command line clap rejects: one line naming the problem, as for every
+/// other bad input; but when something is missing, what is missing and the usage (clap's
+/// text after that first line says which arguments or subcommands are expected).
+fn usage_error(e: &clap::Error) -> String {
+    use clap::error::ErrorKind;
+    let text = e.render().to_string();
+    match e.kind() {
+        // `mazeswarm` alone: the help, as it is.
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => text,
+        ErrorKind::MissingRequiredArgument | ErrorKind::MissingSubcommand => {
+            format!("mazeswarm: {}", text.trim_start_matches("error: "))
+        }
+        _ => {
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            format!("mazeswarm: {}\n", first.trim_start_matches("error: "))
+        }
+    }
+}
+
+/// The known map as text, round by round: on stdout, or on stderr when stdout carries JSON;
+/// on a terminal as an animation (screen cleared, a pause between rounds).
+fn text_frames(to_stderr: bool) -> impl FnMut(u32, &str) + Send {
+    let animate = if to_stderr {
+        std::io::stderr().is_terminal()
+    } else {
+        std::io::stdout().is_terminal()
+    };
+    move |round: u32, pic: &str| {
+        let mut out: Box<dyn Write> = if to_stderr {
+            Box::new(std::io::stderr().lock())
+        } else {
+            Box::new(std::io::stdout().lock())
+        };
+        if animate {
+            let _ = write!(out, "\x1b[2J\x1b[H");
+        }
+        let _ = writeln!(out, "{pic}");
+        let _ = out.flush();
+        if animate && round > 0 {
+            std::thread::sleep(std::time::Duration::from_millis(60));
+        }
+    }
+}
+
+/// Rounds and coverage of a long run on stderr, when it is a terminal (nothing otherwise).
+fn run_progress() -> anyhow::Result<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return Ok(indicatif::ProgressBar::hidden());
+    }
+    let bar = indicatif::ProgressBar::new(1000);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} [{wide_bar}] {msg}")
+            .map_err(|e| anyhow::anyhow!("{e}"))?,
+    );
+    Ok(bar)
+}
+
 fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
     let o = &a.maze;
     let (maze, starts) = Maze::generate(o.size.into(), o.obstacle_prob, a.agents.into(), o.seed)?;
@@ -461,22 +596,44 @@ fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
         }
     }
 
-    let animate = a.render && std::io::stdout().is_terminal();
-    let mut show = move |round: u32, pic: &str| {
-        let mut out = std::io::stdout().lock();
-        if animate {
-            let _ = write!(out, "\x1b[2J\x1b[H");
+    if a.gif.gif.is_some() {
+        mazeswarm_sim::gif::image_size(maze.rows, maze.cols, a.gif.gif_cell)
+            .map_err(anyhow::Error::msg)?;
+    }
+    let mut gif = a.gif.writer()?;
+    let mut text = a.render.then(|| text_frames(a.json));
+    // The text frames already show the run: no progress bar over them.
+    let bar = if a.render {
+        indicatif::ProgressBar::hidden()
+    } else {
+        run_progress()?
+    };
+    let mut hook = |v: &RoundView<'_>| {
+        if let Some(show) = text.as_mut() {
+            show(v.round, &v.picture());
         }
-        let _ = writeln!(out, "{pic}");
-        if animate && round > 0 {
-            std::thread::sleep(std::time::Duration::from_millis(60));
+        if let Some(g) = gif.as_mut() {
+            g.frame(v);
+        }
+        if !bar.is_hidden() {
+            bar.set_position((v.coverage * 1000.0) as u64);
+            bar.set_message(format!(
+                "round {}, {:.1}% known",
+                v.round,
+                v.coverage * 100.0
+            ));
         }
     };
     let record = Record {
         trace: false,
-        on_round: if a.render { Some(&mut show) } else { None },
+        on_round: Some(&mut hook),
     };
-    let r = simulate(&maze, &starts, &spec, record)?.priced(&a.energy.energy.model());
+    let r = simulate(&maze, &starts, &spec, record);
+    bar.finish_and_clear();
+    let r = r?.priced(&a.energy.energy.model());
+    if let Some(g) = gif {
+        g.finish().map_err(anyhow::Error::msg)?;
+    }
     if a.json {
         println!("{}", serde_json::to_string(&r)?);
         return Ok(());
@@ -513,11 +670,40 @@ fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn cmd_replay(files: &[PathBuf]) -> ExitCode {
+fn cmd_replay(a: &ReplayArgs) -> ExitCode {
+    let files = &a.files;
+    if a.gif.gif.is_some() && files.len() != 1 {
+        eprintln!(
+            "mazeswarm: --gif animates one scenario: give exactly one file, not {}",
+            files.len()
+        );
+        return ExitCode::from(2);
+    }
+    let mut gif = match a.gif.writer() {
+        Ok(g) => g,
+        Err(e) => {
+            eprintln!("mazeswarm: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut text = a.render.then(|| text_frames(true));
     let mut failed = false;
     let mut out = std::io::stdout().lock();
     for f in files {
-        match replay_line(f) {
+        let mut hook = |v: &RoundView<'_>| {
+            if let Some(show) = text.as_mut() {
+                show(v.round, &v.picture());
+            }
+            if let Some(g) = gif.as_mut() {
+                g.frame(v);
+            }
+        };
+        let hook: Option<&mut RoundHook<'_>> = if a.render || a.gif.gif.is_some() {
+            Some(&mut hook)
+        } else {
+            None
+        };
+        match replay_line_with(f, hook) {
             Ok(l) => {
                 if writeln!(out, "{l}").is_err() {
                     return ExitCode::from(2);
@@ -528,6 +714,15 @@ fn cmd_replay(files: &[PathBuf]) -> ExitCode {
                 eprintln!("mazeswarm: {}: {e}", f.display());
                 failed = true;
             }
+        }
+    }
+    if let Some(g) = gif.take() {
+        if failed {
+            // Dropped: the temporary file goes, no GIF of a bad scenario.
+            drop(g);
+        } else if let Err(e) = g.finish() {
+            eprintln!("mazeswarm: {e}");
+            failed = true;
         }
     }
     if failed {

@@ -28,7 +28,8 @@ const COLORS: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
 ];
 
-fn font() -> Result<(), String> {
+/// Registers the bundled font as `sans-serif` (once).
+pub(crate) fn font() -> Result<(), String> {
     static ONCE: Once = Once::new();
     let mut result = Ok(());
     ONCE.call_once(|| {
@@ -68,116 +69,263 @@ fn both(base: &Path, size: (u32, u32), fig: &impl Figure) -> Result<(), String> 
     Ok(())
 }
 
-fn bounds(panels: &[Panel]) -> (f64, f64, f64, f64) {
-    let pts = panels
-        .iter()
-        .flat_map(|p| p.1.iter().flat_map(|l| l.1.iter()));
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for &(x, _, lo, hi) in pts {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(lo);
-        y1 = y1.max(hi);
+/// How a figure's y axis is scaled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scale {
+    /// Linear, from 0 for non-negative data.
+    Linear,
+    /// Logarithmic, whole decades (for times, which span several).
+    Log,
+}
+
+/// `"1 agent"`, `"4 agents"`.
+pub fn agents_label(n: usize) -> String {
+    if n == 1 {
+        "1 agent".to_owned()
+    } else {
+        format!("{n} agents")
     }
-    if x0 > x1 {
-        return (0.0, 1.0, 0.0, 1.0);
+}
+
+/// A tick label: whole numbers without decimals, others with at most two, and never `-0`.
+pub fn tick_label(x: f64) -> String {
+    if x.abs() < 1e-9 {
+        return "0".to_owned();
+    }
+    let s = format!("{x:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
+}
+
+/// A tick label on a log axis: `1e-5` below 0.01, plain above.
+pub fn log_tick_label(y: f64) -> String {
+    if (y > 0.0 && y < 0.01) || y >= 1e4 {
+        format!("{y:.0e}")
+    } else {
+        tick_label(y)
+    }
+}
+
+/// The x range for points from `x0` to `x1`: 5% of the span on either side (half a unit for
+/// a single point), so a non-negative x such as lambda stays just above -0.1 of its span.
+pub fn x_range(x0: f64, x1: f64) -> (f64, f64) {
+    if x0.partial_cmp(&x1).is_none_or(|o| o.is_gt()) {
+        return (0.0, 1.0);
+    }
+    let pad = if x1 > x0 { (x1 - x0) * 0.05 } else { 0.5 };
+    (x0 - pad, x1 + pad)
+}
+
+/// The linear y range for values from `y0` to `y1`: from 0 for non-negative data, 5% above.
+pub fn linear_range(y0: f64, y1: f64) -> (f64, f64) {
+    if y0.partial_cmp(&y1).is_none_or(|o| o.is_gt()) {
+        return (0.0, 1.0);
     }
     let pad = ((y1 - y0) * 0.05).max(1e-9);
-    let xpad = ((x1 - x0) * 0.04).max(0.5);
-    (
-        x0 - xpad,
-        x1 + xpad,
-        (y0 - pad).min(if y0 >= 0.0 { 0.0 } else { y0 - pad }),
-        y1 + pad,
-    )
+    (if y0 >= 0.0 { 0.0 } else { y0 - pad }, y1 + pad)
 }
+
+/// The log y range for positive values from `y0` to `y1`: the whole decades around them.
+pub fn log_range(y0: f64, y1: f64) -> (f64, f64) {
+    if !(y0 > 0.0 && y0 <= y1 && y1.is_finite()) {
+        return (0.1, 10.0);
+    }
+    let lo = 10f64.powf(y0.log10().floor());
+    let mut hi = 10f64.powf(y1.log10().ceil());
+    if hi <= lo {
+        hi = lo * 10.0;
+    }
+    (lo, hi)
+}
+
+/// The labels of every line of every panel, each once, in order: the legend, and the colour
+/// of a label (its index) in every panel.
+pub fn legend_labels(panels: &[Panel]) -> Vec<String> {
+    let mut labels: Vec<String> = Vec::new();
+    for l in panels.iter().flat_map(|p| p.1.iter()) {
+        if !labels.contains(&l.0) {
+            labels.push(l.0.clone());
+        }
+    }
+    labels
+}
+
+/// Width of the legend beside the panels.
+const LEGEND_W: u32 = 150;
 
 fn draw_lines<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     x_label: &str,
     y_label: &str,
+    scale: Scale,
     panels: &[Panel],
 ) -> Result<(), String> {
-    let (x0, x1, y0, y1) = bounds(panels);
+    let pts = || {
+        panels
+            .iter()
+            .flat_map(|p| p.1.iter().flat_map(|l| l.1.iter()))
+    };
+    let x0 = pts().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let x1 = pts().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let (x0, x1) = x_range(x0, x1);
+    let labels = legend_labels(panels);
     let (top, rest) = area.split_vertically(40);
     top.titled(title, ("sans-serif", 24))
         .map_err(|e| e.to_string())?;
-    let areas = rest.split_evenly((1, panels.len().max(1)));
+    let (w, _) = rest.dim_in_pixel();
+    let (plots, legend) = rest.split_horizontally(w.saturating_sub(LEGEND_W));
+    let areas = plots.split_evenly((1, panels.len().max(1)));
     for ((ptitle, lines), a) in panels.iter().zip(areas) {
-        let mut chart = ChartBuilder::on(&a)
-            .caption(ptitle, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc(y_label)
-            .x_label_formatter(&|x| {
-                if (x - x.round()).abs() < 1e-9 {
-                    format!("{x:.0}")
-                } else {
-                    format!("{x:.2}")
-                }
-            })
-            .light_line_style(WHITE.mix(0.0))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        for (i, (label, pts)) in lines.iter().enumerate() {
-            let color = COLORS[i % COLORS.len()];
-            chart
-                .draw_series(LineSeries::new(
-                    pts.iter().map(|p| (p.0, p.1)),
-                    color.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?
-                .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
-                });
-            chart
-                .draw_series(
-                    pts.iter()
-                        .map(|p| ErrorBar::new_vertical(p.0, p.2, p.1, p.3, color.filled(), 8)),
-                )
-                .map_err(|e| e.to_string())?;
-            chart
-                .draw_series(
-                    pts.iter()
-                        .map(|p| Circle::new((p.0, p.1), 3, color.filled())),
-                )
-                .map_err(|e| e.to_string())?;
+        match scale {
+            Scale::Linear => {
+                let y0 = pts().map(|p| p.2).fold(f64::INFINITY, f64::min);
+                let y1 = pts().map(|p| p.3).fold(f64::NEG_INFINITY, f64::max);
+                let (y0, y1) = linear_range(y0, y1);
+                draw_panel(
+                    &a,
+                    ptitle,
+                    x_label,
+                    y_label,
+                    (x0..x1, y0..y1),
+                    &labels,
+                    lines,
+                    y0,
+                    &|y| tick_label(*y),
+                )?;
+            }
+            Scale::Log => {
+                let y0 = pts()
+                    .flat_map(|p| [p.1, p.2])
+                    .filter(|&y| y > 0.0)
+                    .fold(f64::INFINITY, f64::min);
+                let y1 = pts().map(|p| p.3).fold(f64::NEG_INFINITY, f64::max);
+                let (y0, y1) = log_range(y0, y1);
+                draw_panel(
+                    &a,
+                    ptitle,
+                    x_label,
+                    y_label,
+                    (x0..x1, (y0..y1).log_scale()),
+                    &labels,
+                    lines,
+                    y0,
+                    &|y| log_tick_label(*y),
+                )?;
+            }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
+    }
+    // The legend, once, beside the panels: it covers no data.
+    let y = 60;
+    for (i, label) in labels.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        let y = y + 22 * i as i32;
+        legend
+            .draw(&PathElement::new(
+                vec![(8, y), (32, y)],
+                color.stroke_width(3),
+            ))
+            .map_err(|e| e.to_string())?;
+        legend
+            .draw(&Circle::new((20, y), 3, color.filled()))
+            .map_err(|e| e.to_string())?;
+        legend
+            .draw(&Text::new(
+                label.clone(),
+                (40, y - 7),
+                ("sans-serif", 14).into_font(),
+            ))
             .map_err(|e| e.to_string())?;
     }
     Ok(())
 }
 
-/// Lines with error bars, one panel per entry of `panels`, as `base.png` and `base.svg`.
+#[allow(clippy::too_many_arguments, reason = "one panel's parts, passed once")]
+fn draw_panel<DB: DrawingBackend, Y>(
+    a: &DrawingArea<DB, Shift>,
+    ptitle: &str,
+    x_label: &str,
+    y_label: &str,
+    (x, y): (std::ops::Range<f64>, Y),
+    labels: &[String],
+    lines: &[Line],
+    y_floor: f64,
+    y_fmt: &dyn Fn(&f64) -> String,
+) -> Result<(), String>
+where
+    Y: plotters::coord::ranged1d::AsRangedCoord<Value = f64>,
+    Y::CoordDescType: plotters::coord::ranged1d::ValueFormatter<f64>,
+{
+    let mut chart = ChartBuilder::on(a)
+        .caption(ptitle, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_label_formatter(&|x| tick_label(*x))
+        .y_label_formatter(y_fmt)
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    // On a log axis, a non-positive end of an error bar is drawn at the axis' bottom.
+    let lo = |y: f64| y.max(y_floor);
+    for (label, pts) in lines {
+        let i = labels.iter().position(|l| l == label).unwrap_or(0);
+        let color = COLORS[i % COLORS.len()];
+        chart
+            .draw_series(LineSeries::new(
+                pts.iter().map(|p| (p.0, lo(p.1))),
+                color.stroke_width(2),
+            ))
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(
+                pts.iter().map(|p| {
+                    ErrorBar::new_vertical(p.0, lo(p.2), lo(p.1), lo(p.3), color.filled(), 8)
+                }),
+            )
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(
+                pts.iter()
+                    .map(|p| Circle::new((p.0, lo(p.1)), 3, color.filled())),
+            )
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// Lines with error bars, one panel per entry of `panels` and a legend beside them, as
+/// `base.png` and `base.svg`.
 pub fn lines(
     base: &Path,
     title: &str,
     x_label: &str,
     y_label: &str,
+    scale: Scale,
     panels: &[Panel],
 ) -> Result<(), String> {
-    let width = 620 * panels.len().max(1) as u32;
-    struct F<'a>(&'a str, &'a str, &'a str, &'a [Panel]);
+    let width = 620 * panels.len().max(1) as u32 + LEGEND_W;
+    struct F<'a>(&'a str, &'a str, &'a str, Scale, &'a [Panel]);
     impl Figure for F<'_> {
         fn draw<DB: DrawingBackend>(&self, a: &DrawingArea<DB, Shift>) -> Result<(), String> {
-            draw_lines(a, self.0, self.1, self.2, self.3)
+            draw_lines(a, self.0, self.1, self.2, self.3, self.4)
         }
     }
-    both(base, (width, 520), &F(title, x_label, y_label, panels))
+    both(
+        base,
+        (width, 520),
+        &F(title, x_label, y_label, scale, panels),
+    )
 }
 
 fn draw_bars<DB: DrawingBackend>(

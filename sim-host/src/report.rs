@@ -159,7 +159,14 @@ fn draw(
                 let stem = format!("faults-{size}-p{p}");
                 let title =
                     format!("Rounds under faults / fault-free rounds, {size}x{size}, p = {p}");
-                plot::lines(&dir.join(&stem), &title, "agents", "rounds ratio", &panels)?;
+                plot::lines(
+                    &dir.join(&stem),
+                    &title,
+                    "agents",
+                    "rounds ratio",
+                    plot::Scale::Linear,
+                    &panels,
+                )?;
                 figs.push((title, stem));
             }
         }
@@ -197,11 +204,18 @@ fn draw(
                 "{} on {size}x{size} mazes (mean, 95% CI)",
                 metric_title(metric)
             );
+            // Times span decades (one agent plans far longer than ten): a log axis.
+            let scale = if metric.ends_with("_s") {
+                plot::Scale::Log
+            } else {
+                plot::Scale::Linear
+            };
             plot::lines(
                 &dir.join(&stem),
                 &title,
                 "agents",
                 metric_title(metric),
+                scale,
                 &panels,
             )?;
             figs.push((title, stem));
@@ -259,7 +273,7 @@ fn draw(
                                         .map(|s| (l, s.mean, s.ci95_low, s.ci95_high))
                                 })
                                 .collect();
-                            (format!("{a} agents"), pts)
+                            (plot::agents_label(a), pts)
                         })
                         .collect();
                     (format!("p = {p}"), lines)
@@ -267,7 +281,14 @@ fn draw(
                 .collect();
             let stem = format!("lambda-{method}-{size}");
             let title = format!("{method}: rounds against lambda, {size}x{size}");
-            plot::lines(&dir.join(&stem), &title, "lambda", "rounds", &panels)?;
+            plot::lines(
+                &dir.join(&stem),
+                &title,
+                "lambda",
+                "rounds",
+                plot::Scale::Linear,
+                &panels,
+            )?;
             figs.push((title, stem));
         }
     }

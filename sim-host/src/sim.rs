@@ -198,17 +198,103 @@ impl MethodSpec {
     }
 }
 
-/// A callback that receives the round number and a picture of the known map.
-pub type RoundHook = dyn FnMut(u32, &str) + Send;
+/// A callback that is shown every round (see [`RoundView`]).
+pub type RoundHook<'a> = dyn FnMut(&RoundView<'_>) + Send + 'a;
+
+/// What a [`RoundHook`] sees after a round: its numbers, and on demand a picture of the
+/// known map or the whole state (both cost a pass over the map, so only when asked).
+pub struct RoundView<'a> {
+    /// The method's name.
+    pub method: &'static str,
+    /// Rounds so far (0: after the initial sensing).
+    pub round: u32,
+    /// Total moves so far.
+    pub cost: u64,
+    /// Known interior / interior cells.
+    pub coverage: f64,
+    picture: &'a dyn Fn() -> String,
+    state: &'a dyn Fn() -> RoundState,
+}
+
+impl RoundView<'_> {
+    /// The known map as text ([`render`]).
+    pub fn picture(&self) -> String {
+        (self.picture)()
+    }
+
+    /// The known map, the truth, positions and goals.
+    pub fn state(&self) -> RoundState {
+        (self.state)()
+    }
+}
+
+impl std::fmt::Debug for RoundView<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RoundView")
+            .field("method", &self.method)
+            .field("round", &self.round)
+            .field("cost", &self.cost)
+            .field("coverage", &self.coverage)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The team's state after a round, as owned data.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoundState {
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    /// Row-major: what the team knows of each cell.
+    pub known: Vec<Knowledge>,
+    /// Row-major: whether each cell is really free.
+    pub free: Vec<bool>,
+    /// `(row, col)` of every agent.
+    pub positions: Vec<(usize, usize)>,
+    /// `(row, col)` of every agent's goal, for goal-based methods.
+    pub goals: Option<Vec<(usize, usize)>>,
+}
+
+fn state_of<const C: usize, const A: usize, M: Method<C, A>>(
+    ex: &Explorer<C, A, M>,
+    truth: &Grid<C>,
+) -> RoundState {
+    let map = ex.map();
+    let d = map.dims();
+    let at = |cs: &[Cell]| cs.iter().map(|&c| d.coords(c)).collect::<Vec<_>>();
+    RoundState {
+        rows: d.rows(),
+        cols: d.cols(),
+        known: d.cells().map(|c| map.knowledge(c)).collect(),
+        free: d.cells().map(|c| truth.is_free(c)).collect(),
+        positions: at(ex.positions()),
+        goals: ex.goals().map(at),
+    }
+}
+
+fn show<const C: usize, const A: usize, M: Method<C, A>>(
+    hook: &mut RoundHook<'_>,
+    ex: &Explorer<C, A, M>,
+    truth: &Grid<C>,
+) {
+    hook(&RoundView {
+        method: ex.kind().name(),
+        round: ex.rounds(),
+        cost: ex.cost(),
+        coverage: ex.map().coverage(),
+        picture: &|| render(ex, truth),
+        state: &|| state_of(ex, truth),
+    });
+}
 
 /// What to record besides the metrics.
 #[derive(Default)]
 pub struct Record<'a> {
     /// Positions after every round (and goals, for goal-based methods).
     pub trace: bool,
-    /// Called after the initial sensing (round 0) and after every round with a picture of
-    /// the known map.
-    pub on_round: Option<&'a mut RoundHook>,
+    /// Called after the initial sensing (round 0) and after every round.
+    pub on_round: Option<&'a mut RoundHook<'a>>,
 }
 
 impl std::fmt::Debug for Record<'_> {
@@ -454,7 +540,7 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         g.push(coords(ex.team().goals()));
     }
     if let Some(cb) = record.on_round.as_mut() {
-        cb(0, &render(&ex, &truth));
+        show(&mut **cb, &ex, &truth);
     }
     let mut odo = Odometry::<A>::new(starts.len());
     let mut at_start: Vec<Cell> = ex.positions().to_vec();
@@ -480,7 +566,7 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
                 g.push(coords(ex.team().goals()));
             }
             if let Some(cb) = record.on_round.as_mut() {
-                cb(ex.rounds(), &render(&ex, &truth));
+                show(&mut **cb, &ex, &truth);
             }
         }
         if let Some(r) = done {
@@ -567,6 +653,14 @@ fn agent_char(i: usize) -> char {
 
 /// Runs a scenario with its trace.
 pub fn replay(s: &Scenario) -> Result<RunResult, SimError> {
+    replay_with(s, None)
+}
+
+/// Runs a scenario with its trace, showing every round to `on_round`.
+pub fn replay_with<'a>(
+    s: &Scenario,
+    on_round: Option<&'a mut RoundHook<'a>>,
+) -> Result<RunResult, SimError> {
     let maze = Maze::from_rows(&s.maze);
     simulate(
         &maze,
@@ -574,7 +668,7 @@ pub fn replay(s: &Scenario) -> Result<RunResult, SimError> {
         &MethodSpec::of(s),
         Record {
             trace: true,
-            on_round: None,
+            on_round,
         },
     )
 }
@@ -582,8 +676,16 @@ pub fn replay(s: &Scenario) -> Result<RunResult, SimError> {
 /// Reads and replays one scenario file: the JSON line `mazeswarm replay` prints for it, with
 /// the scenario's `name` first, or what is wrong with the file.
 pub fn replay_line(path: &std::path::Path) -> Result<String, String> {
+    replay_line_with(path, None)
+}
+
+/// [`replay_line`], showing every round to `on_round`.
+pub fn replay_line_with<'a>(
+    path: &std::path::Path,
+    on_round: Option<&'a mut RoundHook<'a>>,
+) -> Result<String, String> {
     let s = Scenario::from_file(path).map_err(|e| e.to_string())?;
-    let r = replay(&s).map_err(|e| e.to_string())?;
+    let r = replay_with(&s, on_round).map_err(|e| e.to_string())?;
     let mut line = serde_json::Map::new();
     line.insert("name".into(), s.name.into());
     if let serde_json::Value::Object(o) = serde_json::to_value(&r).map_err(|e| e.to_string())? {
