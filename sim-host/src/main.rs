@@ -24,6 +24,7 @@ struct Cli {
 enum Command {
     /// Explore one generated maze and print its metrics.
     ///
+    /// While it runs, rounds and coverage are shown on stderr when stderr is a terminal.
     /// Example: mazeswarm run --method nf --agents 6 --obstacle-prob 0.15 --render
     Run(RunArgs),
     /// Replay scenario files (docs/scenario-format.md); print one JSON line per file, in order.
