@@ -71,8 +71,9 @@ enum Preset {
     /// The paper's experiment (the defaults of the flags).
     Paper,
     /// cu_new with lambda 0, 0.1, 0.2, 0.3, 0.5, 0.8, 1 on 15, 31, 63 and 127, p 0.15, 0.5
-    /// and 0.85, 2, 4, 8 and 16 agents; 2000 runs per group on 15x15, 600 on 31x31, 200 on
-    /// 63x63, 60 on 127x127 (see docs/results/lambda-study).
+    /// and 0.85, 2, 4, 8 and 16 agents; 8000 runs per group on 15x15, 900 on 31x31, 450 on
+    /// 63x63, 220 on 127x127, enough for a 95% CI of the mean rounds narrower than 2% of the
+    /// mean (see docs/results/lambda-study).
     LambdaStudy,
 }
 

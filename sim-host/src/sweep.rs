@@ -123,8 +123,8 @@ impl SweepConfig {
             sizes: vec![15, 31, 63, 127],
             agents: vec![2, 4, 8, 16],
             obstacle_probs: vec![0.15, 0.5, 0.85],
-            runs: 2000,
-            runs_by_size: vec![(31, 600), (63, 200), (127, 60)],
+            runs: 8000,
+            runs_by_size: vec![(31, 900), (63, 450), (127, 220)],
             ..SweepConfig::paper()
         }
     }
