@@ -3,11 +3,9 @@
 //! `--paper` file that is given but missing or malformed is an error, never skipped.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_mazeswarm"))
-}
+mod common;
+use common::{bin, one_line_error};
 
 /// A fresh directory outside the repository to run from.
 fn elsewhere(name: &str) -> PathBuf {
@@ -15,14 +13,6 @@ fn elsewhere(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-fn one_line_error(out: &Output, needle: &str) {
-    assert_eq!(out.status.code(), Some(2), "{out:?}");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(err.lines().count(), 1, "stderr: {err}");
-    assert!(err.starts_with("mazeswarm: "), "{err}");
-    assert!(err.contains(needle), "{err:?} lacks {needle:?}");
 }
 
 #[test]
