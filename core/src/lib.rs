@@ -46,6 +46,7 @@ pub mod search;
 pub mod sense;
 pub mod team;
 pub mod util;
+pub mod wire;
 
 pub use error::SetupError;
 pub use explorer::{Config, Explorer, Step, StopReason};

@@ -1,0 +1,262 @@
+//! The send side: turns what a robot wants to say into frames no larger than its MTU,
+//! numbering them and splitting a body over several frames when it does not fit in one.
+//!
+//! Frames are written back to back into one caller-provided buffer; [`Frames`] walks them
+//! (each frame's length is in its header). [`MAX_BATCH`] bytes always suffice.
+
+use crate::grid::Dims;
+use crate::map::KnownMap;
+
+use super::delta::{self, DirtySet};
+use super::digest::{self, ENTRY_LEN};
+use super::frame::{HEADER_LEN, Header, OVERHEAD, write_frame};
+use super::{EncodeError, MAX_BODY, MAX_FRAGMENTS, MAX_MTU, MIN_MTU, Message, State};
+
+/// Bytes of a message body besides its cells or digest entries, at most: the variant, a
+/// position, a goal (3 bytes each as varints), the delta's variant and start (1 + 3).
+/// Deltas and digests are cut to `MAX_BODY - BODY_RESERVE` bytes.
+pub const BODY_RESERVE: usize = 12;
+
+/// A buffer of this many bytes holds every batch of frames, whatever the MTU.
+pub const MAX_BATCH: usize = MAX_BODY + MAX_FRAGMENTS * OVERHEAD;
+
+/// The frames of one message, back to back in the caller's buffer.
+#[derive(Clone, Copy, Debug)]
+pub struct Frames<'a> {
+    bytes: &'a [u8],
+}
+
+impl<'a> Frames<'a> {
+    /// All the frames' bytes.
+    pub const fn bytes(&self) -> &'a [u8] {
+        self.bytes
+    }
+}
+
+impl<'a> Iterator for Frames<'a> {
+    type Item = &'a [u8];
+
+    fn next(&mut self) -> Option<&'a [u8]> {
+        let len = usize::from(*self.bytes.get(HEADER_LEN - 1)?) + OVERHEAD;
+        let (f, rest) = self.bytes.split_at_checked(len)?;
+        self.bytes = rest;
+        Some(f)
+    }
+}
+
+/// One robot's sender: its index, its MTU and its frame counter (4 bytes).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Encoder {
+    me: u8,
+    mtu: u8,
+    seq: u16,
+}
+
+impl Encoder {
+    /// The encoder of robot `me` with frames of at most `mtu` bytes; `None` unless
+    /// `MIN_MTU <= mtu <= MAX_MTU`.
+    pub const fn new(me: u8, mtu: usize) -> Option<Self> {
+        if mtu < MIN_MTU || mtu > MAX_MTU {
+            return None;
+        }
+        Some(Encoder {
+            me,
+            mtu: mtu as u8,
+            seq: 0,
+        })
+    }
+
+    /// The MTU.
+    pub const fn mtu(&self) -> usize {
+        self.mtu as usize
+    }
+
+    /// The sequence number of the next frame.
+    pub const fn next_seq(&self) -> u16 {
+        self.seq
+    }
+
+    /// Encodes `msg` in round `round` as one or more frames into `out`.
+    pub fn encode<'o>(
+        &mut self,
+        round: u16,
+        msg: &Message<'_>,
+        out: &'o mut [u8],
+    ) -> Result<Frames<'o>, EncodeError> {
+        let mut body = [0u8; MAX_BODY];
+        let n = msg.write_body(&mut body)?;
+        self.frames(round, body.get(..n).unwrap_or(&[]), out)
+    }
+
+    /// Splits a body into frames: `ceil(len / (mtu - 10))` fragments of equal size but the
+    /// last.
+    fn frames<'o>(
+        &mut self,
+        round: u16,
+        body: &[u8],
+        out: &'o mut [u8],
+    ) -> Result<Frames<'o>, EncodeError> {
+        let piece = self.mtu() - OVERHEAD;
+        let count = body.len().div_ceil(piece).max(1);
+        if count > MAX_FRAGMENTS || body.is_empty() {
+            return Err(EncodeError::TooLarge);
+        }
+        let needed = body.len() + count * OVERHEAD;
+        if out.len() < needed {
+            return Err(EncodeError::BufferTooSmall { needed });
+        }
+        let mut at = 0;
+        for (k, chunk) in body.chunks(piece).enumerate() {
+            let h = Header {
+                sender: self.me,
+                round,
+                seq: self.seq.wrapping_add(k as u16),
+                index: k as u8,
+                count: count as u8,
+            };
+            let rest = out.get_mut(at..).unwrap_or(&mut []);
+            at += write_frame(&h, chunk, rest)?;
+        }
+        self.seq = self.seq.wrapping_add(count as u16);
+        Ok(Frames {
+            bytes: out.get(..at).unwrap_or(&[]),
+        })
+    }
+
+    /// An [`Message::Update`]: `state` and as many of `dirty`'s cells as fit in one body,
+    /// which leave `dirty` (the rest stay for the next update). Cells of `dirty` that `map`
+    /// does not know are dropped from it.
+    pub fn encode_update<'o, const CELLS: usize, const W: usize>(
+        &mut self,
+        round: u16,
+        state: State,
+        map: &KnownMap<CELLS>,
+        dirty: &mut DirtySet<W>,
+        out: &'o mut [u8],
+    ) -> Result<Frames<'o>, EncodeError> {
+        self.encode_cells(round, Some(state), 0, map, dirty, out)
+    }
+
+    /// A [`Message::CatchUp`] for robot `to`: as many of `pending`'s cells (from
+    /// [`digest::select`]) as fit in one body, which leave `pending`.
+    pub fn encode_catch_up<'o, const CELLS: usize, const W: usize>(
+        &mut self,
+        round: u16,
+        to: u8,
+        map: &KnownMap<CELLS>,
+        pending: &mut DirtySet<W>,
+        out: &'o mut [u8],
+    ) -> Result<Frames<'o>, EncodeError> {
+        self.encode_cells(round, None, to, map, pending, out)
+    }
+
+    fn encode_cells<'o, const CELLS: usize, const W: usize>(
+        &mut self,
+        round: u16,
+        state: Option<State>,
+        to: u8,
+        map: &KnownMap<CELLS>,
+        dirty: &mut DirtySet<W>,
+        out: &'o mut [u8],
+    ) -> Result<Frames<'o>, EncodeError> {
+        check_state(state, map.dims())?;
+        let (sizes, end) = delta::measure(map, dirty, MAX_BODY - BODY_RESERVE);
+        let (packing, _) = sizes.best();
+        let mut cells = [0u8; MAX_BODY];
+        let d = delta::write(map, dirty, end, packing, &mut cells).ok_or(EncodeError::TooLarge)?;
+        let msg = match state {
+            Some(state) => Message::Update { state, delta: d },
+            None => Message::CatchUp { to, delta: d },
+        };
+        let frames = self.encode(round, &msg, out)?;
+        dirty.clear_below(end);
+        Ok(frames)
+    }
+
+    /// A [`Message::Digest`] of `map`'s blocks from `first`, as many as fit in one body.
+    /// Returns the frames and the first block not covered (`None` when the digest reached
+    /// the map's last block).
+    pub fn encode_digest<'o, const CELLS: usize>(
+        &mut self,
+        round: u16,
+        state: State,
+        map: &KnownMap<CELLS>,
+        first: usize,
+        out: &'o mut [u8],
+    ) -> Result<(Frames<'o>, Option<usize>), EncodeError> {
+        check_state(Some(state), map.dims())?;
+        let mut entries = [0u8; (MAX_BODY - BODY_RESERVE) / ENTRY_LEN * ENTRY_LEN];
+        let digest = digest::write(map, first, &mut entries);
+        let next = first + digest.len();
+        let msg = Message::Digest { state, digest };
+        let frames = self.encode(round, &msg, out)?;
+        Ok((frames, (next < digest::blocks(map.dims())).then_some(next)))
+    }
+}
+
+fn check_state(state: Option<State>, dims: Dims) -> Result<(), EncodeError> {
+    match state {
+        Some(s) if s.pos.index() >= dims.len() || s.goal.index() >= dims.len() => {
+            Err(EncodeError::Invalid)
+        }
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Terrain;
+
+    #[test]
+    fn a_full_15x15_map_fits_one_body() {
+        let d = Dims::new(15, 15).unwrap();
+        let mut map: KnownMap<225> = KnownMap::new(d).unwrap();
+        let mut dirty = DirtySet::<8>::new();
+        for c in d.cells() {
+            if !d.is_ring(c) {
+                dirty.learn(
+                    &mut map,
+                    c,
+                    if c.index() % 2 == 0 {
+                        Terrain::Wall
+                    } else {
+                        Terrain::Free
+                    },
+                );
+            }
+        }
+        let c = d.cell(1, 1).unwrap();
+        let mut out = [0u8; MAX_BATCH];
+        let mut tx = Encoder::new(0, 64).unwrap();
+        let st = State { pos: c, goal: c };
+        let n = tx
+            .encode_update(0, st, &map, &mut dirty, &mut out)
+            .unwrap()
+            .count();
+        assert!(dirty.is_empty());
+        assert_eq!(n, 2);
+        assert_eq!(tx.next_seq(), 2);
+    }
+
+    #[test]
+    fn small_buffers_and_bad_mtus_are_errors() {
+        assert!(Encoder::new(0, 17).is_none());
+        assert!(Encoder::new(0, 256).is_none());
+        let d = Dims::new(15, 15).unwrap();
+        let map: KnownMap<225> = KnownMap::new(d).unwrap();
+        let c = d.cell(1, 1).unwrap();
+        let mut tx = Encoder::new(0, 27).unwrap();
+        let st = State { pos: c, goal: c };
+        let mut out = [0u8; 20];
+        assert!(matches!(
+            tx.encode_digest(0, st, &map, 0, &mut out),
+            Err(EncodeError::BufferTooSmall { .. })
+        ));
+        assert_eq!(tx.next_seq(), 0);
+        let far = Dims::new(20, 20).unwrap().cell(19, 19).unwrap();
+        let mut out = [0u8; MAX_BATCH];
+        let bad = State { pos: far, goal: c };
+        assert!(tx.encode_digest(0, bad, &map, 0, &mut out).is_err());
+    }
+}

@@ -1,0 +1,261 @@
+//! The messages a robot sends, and their bodies: postcard (serde) encodings of a small enum.
+//!
+//! A body is at most [`MAX_BODY`] bytes and travels in one frame or is split over up to 16
+//! (docs/wire-format.md §3). Integers are postcard varints (LEB128); byte strings are a varint
+//! length and the bytes. [`Message::parse`] checks every field against the receiver's map
+//! dimensions, so a parsed message only names cells of the map.
+
+use core::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::grid::{Cell, Dims};
+
+use super::{DecodeError, Delta, Digest, EncodeError, MAX_BODY, Packing};
+
+/// What a robot says about itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct State {
+    /// Where it stands.
+    pub pos: Cell,
+    /// Its goal (its own cell if it has none).
+    pub goal: Cell,
+}
+
+/// A message, as the encoder takes it and the decoder gives it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Message<'a> {
+    /// The sender's state and the cells it learned since its last update (possibly none).
+    Update {
+        /// Position and goal.
+        state: State,
+        /// Newly known cells.
+        delta: Delta<'a>,
+    },
+    /// The sender's state and a digest of (part of) its map: the first step of the catch-up
+    /// exchange, sent when a teammate comes into range after being apart.
+    Digest {
+        /// Position and goal.
+        state: State,
+        /// The digest.
+        digest: Digest<'a>,
+    },
+    /// The answer to a teammate's digest: the sender's knowledge of the blocks that differ.
+    CatchUp {
+        /// The teammate whose digest this answers (others may use it too).
+        to: u8,
+        /// The cells.
+        delta: Delta<'a>,
+    },
+}
+
+impl fmt::Display for Message<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Message::Update { state, delta } => write!(
+                f,
+                "update: at {}, goal {}, {} cells",
+                state.pos.index(),
+                state.goal.index(),
+                delta.count()
+            ),
+            Message::Digest { state, digest } => write!(
+                f,
+                "digest: at {}, goal {}, blocks {}..{}",
+                state.pos.index(),
+                state.goal.index(),
+                digest.first(),
+                digest.first() + digest.len()
+            ),
+            Message::CatchUp { to, delta } => {
+                write!(f, "catch-up for robot {to}: {} cells", delta.count())
+            }
+        }
+    }
+}
+
+/// The serde form of a body. The variant order is part of the format (its index is the
+/// body's first byte): append only.
+#[derive(Serialize, Deserialize)]
+enum Body<'a> {
+    Update {
+        pos: u16,
+        goal: u16,
+        #[serde(borrow)]
+        delta: WireDelta<'a>,
+    },
+    Digest {
+        pos: u16,
+        goal: u16,
+        first: u16,
+        #[serde(borrow)]
+        entries: &'a [u8],
+    },
+    CatchUp {
+        to: u8,
+        #[serde(borrow)]
+        delta: WireDelta<'a>,
+    },
+}
+
+#[derive(Serialize, Deserialize)]
+enum WireDelta<'a> {
+    Packed {
+        start: u16,
+        len: u16,
+        #[serde(borrow)]
+        bits: &'a [u8],
+    },
+    Runs {
+        start: u16,
+        #[serde(borrow)]
+        tokens: &'a [u8],
+    },
+}
+
+impl<'a> WireDelta<'a> {
+    fn of(d: &Delta<'a>) -> Self {
+        match d.packing {
+            Packing::Packed => WireDelta::Packed {
+                start: d.start,
+                len: d.len,
+                bits: d.bytes,
+            },
+            Packing::Runs => WireDelta::Runs {
+                start: d.start,
+                tokens: d.bytes,
+            },
+        }
+    }
+
+    fn check(self, dims: Dims) -> Result<Delta<'a>, DecodeError> {
+        match self {
+            WireDelta::Packed { start, len, bits } => Delta::packed(start, len, bits, dims),
+            WireDelta::Runs { start, tokens } => Delta::runs(start, tokens, dims),
+        }
+    }
+}
+
+fn cell(i: u16, dims: Dims) -> Result<Cell, DecodeError> {
+    dims.cell_at(usize::from(i)).ok_or(DecodeError::OutOfRange)
+}
+
+fn index(c: Cell) -> Result<u16, EncodeError> {
+    u16::try_from(c.index()).map_err(|_| EncodeError::Invalid)
+}
+
+impl<'a> Message<'a> {
+    /// Parses a message body against the receiver's map dimensions.
+    ///
+    /// Errors: [`DecodeError::Malformed`] if the bytes are not one whole body (unknown
+    /// variant, short, trailing bytes, bad packing), [`DecodeError::OutOfRange`] if a cell or
+    /// block lies outside `dims`.
+    pub fn parse(body: &'a [u8], dims: Dims) -> Result<Self, DecodeError> {
+        if body.len() > MAX_BODY {
+            return Err(DecodeError::Malformed);
+        }
+        let (b, rest) =
+            postcard::take_from_bytes::<Body<'a>>(body).map_err(|_| DecodeError::Malformed)?;
+        if !rest.is_empty() {
+            return Err(DecodeError::Malformed);
+        }
+        Ok(match b {
+            Body::Update { pos, goal, delta } => Message::Update {
+                state: State {
+                    pos: cell(pos, dims)?,
+                    goal: cell(goal, dims)?,
+                },
+                delta: delta.check(dims)?,
+            },
+            Body::Digest {
+                pos,
+                goal,
+                first,
+                entries,
+            } => Message::Digest {
+                state: State {
+                    pos: cell(pos, dims)?,
+                    goal: cell(goal, dims)?,
+                },
+                digest: Digest::new(first, entries, dims)?,
+            },
+            Body::CatchUp { to, delta } => Message::CatchUp {
+                to,
+                delta: delta.check(dims)?,
+            },
+        })
+    }
+
+    /// Writes the body into `out`; returns its length. Errors if it does not fit in `out` or
+    /// in [`MAX_BODY`] bytes.
+    pub fn write_body(&self, out: &mut [u8]) -> Result<usize, EncodeError> {
+        let body = match *self {
+            Message::Update { state, delta } => Body::Update {
+                pos: index(state.pos)?,
+                goal: index(state.goal)?,
+                delta: WireDelta::of(&delta),
+            },
+            Message::Digest { state, digest } => Body::Digest {
+                pos: index(state.pos)?,
+                goal: index(state.goal)?,
+                first: digest.first,
+                entries: digest.entries,
+            },
+            Message::CatchUp { to, delta } => Body::CatchUp {
+                to,
+                delta: WireDelta::of(&delta),
+            },
+        };
+        let limit = out.len().min(MAX_BODY);
+        let out = out.get_mut(..limit).unwrap_or(&mut []);
+        match postcard::to_slice(&body, out) {
+            Ok(b) => Ok(b.len()),
+            Err(_) => Err(EncodeError::TooLarge),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn update_body_bytes() {
+        let d = Dims::new(15, 15).unwrap();
+        let c = d.cell(7, 7).unwrap();
+        let delta = Delta::packed(c.index() as u16 + 1, 3, &[0b10_01_01], d).unwrap();
+        let m = Message::Update {
+            state: State { pos: c, goal: c },
+            delta,
+        };
+        let mut out = [0u8; MAX_BODY];
+        let n = m.write_body(&mut out).unwrap();
+        // variant 0, pos 112 (1 byte), goal 112, packed 0, start 113, len 3, 1 byte of bits.
+        assert_eq!(&out[..n], &[0, 112, 112, 0, 113, 3, 1, 0b10_01_01]);
+        assert_eq!(Message::parse(&out[..n], d), Ok(m));
+        assert_eq!(
+            Message::parse(&out[..n - 1], d),
+            Err(DecodeError::Malformed)
+        );
+        let mut longer = out;
+        longer[n] = 0;
+        assert_eq!(
+            Message::parse(&longer[..n + 1], d),
+            Err(DecodeError::Malformed)
+        );
+        // The same bytes on a smaller map name cells outside it.
+        let small = Dims::new(5, 5).unwrap();
+        assert_eq!(
+            Message::parse(&out[..n], small),
+            Err(DecodeError::OutOfRange)
+        );
+    }
+
+    #[test]
+    fn unknown_variant_is_malformed() {
+        let d = Dims::new(15, 15).unwrap();
+        assert_eq!(Message::parse(&[7, 0, 0], d), Err(DecodeError::Malformed));
+        assert_eq!(Message::parse(&[], d), Err(DecodeError::Malformed));
+    }
+}
