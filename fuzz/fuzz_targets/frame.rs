@@ -2,7 +2,9 @@
 //! reassembly) give a value or an error, never a panic; every message that comes out
 //! re-encodes to a message that decodes equal, and merges into a map without panicking.
 //!
-//! The input is cut into frames: each starts with one length byte, then that many bytes.
+//! The input is a mode byte, then frames, each one length byte and that many bytes. With bit
+//! 0 of the mode set, each frame's last two bytes are overwritten with its CRC, so that the
+//! fuzzer also explores what lies behind the CRC check (reassembly, bodies, deltas).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -14,10 +16,21 @@ fuzz_target!(|data: &[u8]| {
     let dims = Dims::new(15, 15).unwrap();
     let mut rx = Receiver::<11, 2>::new(0, 11, dims).unwrap();
     let mut map = KnownMap::<225>::new(dims).unwrap();
-    let mut rest = data;
+    let Some((&mode, mut rest)) = data.split_first() else {
+        return;
+    };
+    let mut buf = [0u8; 256];
     while let Some((&n, tail)) = rest.split_first() {
-        let (frame, tail) = tail.split_at(usize::from(n).min(tail.len()));
+        let (bytes, tail) = tail.split_at(usize::from(n).min(tail.len()));
         rest = tail;
+        let frame = &mut buf[..bytes.len()];
+        frame.copy_from_slice(bytes);
+        if mode & 1 == 1 && frame.len() >= 2 {
+            let k = frame.len() - 2;
+            let crc = wire::frame::CRC16.checksum(&frame[..k]).to_le_bytes();
+            frame[k..].copy_from_slice(&crc);
+        }
+        let frame = &*frame;
         let _ = wire::read_frame(frame);
         if let Ok(Some(m)) = rx.receive(frame) {
             check(&m, dims);

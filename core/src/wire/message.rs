@@ -252,6 +252,26 @@ mod tests {
         );
     }
 
+    /// The example frame of docs/wire-format.md §7.
+    #[test]
+    fn the_documented_example_frame() {
+        let d = Dims::new(15, 15).unwrap();
+        let c = d.cell(7, 7).unwrap();
+        let delta = Delta::packed(113, 3, &[0x25], d).unwrap();
+        let m = Message::Update {
+            state: State { pos: c, goal: c },
+            delta,
+        };
+        let mut tx = super::super::Encoder::new(1, 64).unwrap();
+        let mut out = [0u8; super::super::MAX_BATCH];
+        let f = tx.encode(3, &m, &mut out).unwrap().bytes();
+        let hex = [
+            0x01, 0x01, 0x03, 0x00, 0x00, 0x00, 0x00, 0x08, 0x00, 0x70, 0x70, 0x00, 0x71, 0x03,
+            0x01, 0x25, 0x14, 0x23,
+        ];
+        assert_eq!(f, &hex);
+    }
+
     #[test]
     fn unknown_variant_is_malformed() {
         let d = Dims::new(15, 15).unwrap();
