@@ -265,17 +265,8 @@ impl<const PEERS: usize, const SLOTS: usize> Receiver<PEERS, SLOTS> {
             }
             return Ok(());
         }
-        let behind = u32::from(ahead.unsigned_abs());
-        if behind < u32::from(WINDOW) {
-            let bit = 1u16 << behind;
-            if p.seen & bit != 0 {
-                return Err(DecodeError::Duplicate);
-            }
-            p.seen |= bit;
-            return Ok(());
-        }
-        // Far behind: an old frame, or the sender restarted its counter. A restarted sender
-        // is in a newer round than any frame seen from it.
+        // Not ahead, yet from a newer round than any frame seen from this sender: it
+        // restarted its counter (a duplicate or a late frame is never from a newer round).
         if (round.wrapping_sub(p.round) as i16) > 0 {
             *p = Peer {
                 newest: seq,
@@ -288,6 +279,15 @@ impl<const PEERS: usize, const SLOTS: usize> Receiver<PEERS, SLOTS> {
                     s.count = 0;
                 }
             }
+            return Ok(());
+        }
+        let behind = u32::from(ahead.unsigned_abs());
+        if behind < u32::from(WINDOW) {
+            let bit = 1u16 << behind;
+            if p.seen & bit != 0 {
+                return Err(DecodeError::Duplicate);
+            }
+            p.seen |= bit;
             return Ok(());
         }
         Err(DecodeError::Stale)
@@ -482,11 +482,22 @@ mod tests {
         }
         // A frame 20 behind, from an earlier round: stale.
         assert_eq!(rx.receive(&old[..n]), Err(DecodeError::Stale));
-        // The sender restarts (sequence 0 again) in a later round.
+        // The sender restarts (sequence 0 again) in a later round, and again two frames
+        // later: sequence 0 is then within the window, but the round is newer.
         let mut again = Encoder::new(1, 64).unwrap();
         let mut out = [0u8; MAX_BATCH];
         let f = again.encode(9, &m, &mut out).unwrap().next().unwrap();
         assert_eq!(rx.receive(f), Ok(Some(m)));
         assert_eq!(rx.stats().restarts, 1);
+        let mut out = [0u8; MAX_BATCH];
+        let f = again.encode(9, &m, &mut out).unwrap().next().unwrap();
+        assert_eq!(rx.receive(f), Ok(Some(m)));
+        let mut again = Encoder::new(1, 64).unwrap();
+        let mut out = [0u8; MAX_BATCH];
+        let f = again.encode(10, &m, &mut out).unwrap().next().unwrap();
+        assert_eq!(rx.receive(f), Ok(Some(m)));
+        assert_eq!(rx.stats().restarts, 2);
+        // A copy of that frame is a duplicate, not a third restart.
+        assert_eq!(rx.receive(f), Err(DecodeError::Duplicate));
     }
 }
