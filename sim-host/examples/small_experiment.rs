@@ -8,7 +8,7 @@
 //! Run it with `cargo run --release -p mazeswarm-sim --example small_experiment`.
 
 use mazeswarm_core::MethodKind;
-use mazeswarm_sim::stats;
+use mazeswarm_sim::stats::{self, Metric};
 use mazeswarm_sim::sweep::{self, SweepConfig, Variant};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Means with their 95% intervals, per method and team size.
     for s in stats::summarise(&cfg, &rows)
         .iter()
-        .filter(|s| s.metric == "rounds")
+        .filter(|s| s.metric == Metric::Rounds)
     {
         println!(
             "{:>7} {} agents: rounds {:6.2}  (95% CI {:.2} .. {:.2}, n = {})",

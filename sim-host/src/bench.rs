@@ -7,8 +7,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
-use mazeswarm_core::MethodKind;
+use anyhow::Context as _;
 use mazeswarm_core::methods::Params;
+use mazeswarm_core::{MethodKind, StopReason};
 
 use crate::scenario::Scenario;
 use crate::sim::{FieldType, Maze, MethodSpec, Record, replay, simulate};
@@ -27,16 +28,16 @@ pub struct GoldenTiming {
 }
 
 /// Replays every `*.json` in `dir` `repeats` times and times it.
-pub fn time_goldens(dir: &Path, repeats: u32) -> Result<Vec<GoldenTiming>, String> {
+pub fn time_goldens(dir: &Path, repeats: u32) -> anyhow::Result<Vec<GoldenTiming>> {
     let mut files: Vec<_> = std::fs::read_dir(dir)
-        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .with_context(|| dir.display().to_string())?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
     files.sort();
     let mut out = Vec::new();
     for f in files {
-        let s = Scenario::from_file(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+        let s = Scenario::from_file(&f).with_context(|| f.display().to_string())?;
         let reference_s = s
             .expected
             .as_ref()
@@ -45,7 +46,7 @@ pub fn time_goldens(dir: &Path, repeats: u32) -> Result<Vec<GoldenTiming>, Strin
             .unwrap_or(f64::NAN);
         let t = Instant::now();
         for _ in 0..repeats.max(1) {
-            replay(&s).map_err(|e| format!("{}: {e}", f.display()))?;
+            replay(&s).with_context(|| f.display().to_string())?;
         }
         out.push(GoldenTiming {
             name: s.name.clone(),
@@ -57,6 +58,35 @@ pub fn time_goldens(dir: &Path, repeats: u32) -> Result<Vec<GoldenTiming>, Strin
     Ok(out)
 }
 
+/// What a timed batch of runs did: agent steps, seconds of simulation, cells of a maze.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Timed {
+    steps: u64,
+    secs: f64,
+    cells: usize,
+}
+
+/// Runs `spec` on `runs` generated mazes (seeds `seed_base + run`) of `size`, obstacle
+/// probability `p`, `agents` agents, and times the runs (not the generation).
+fn time_runs(
+    spec: &MethodSpec,
+    (size, p, agents): (usize, f64, usize),
+    runs: u32,
+    seed_base: u64,
+) -> anyhow::Result<Timed> {
+    let mut t = Timed::default();
+    for run in 0..runs {
+        let (maze, starts) = Maze::generate(size, p, agents, seed_base + u64::from(run))
+            .with_context(|| format!("size {size} p {p} agents {agents}"))?;
+        t.cells = maze.rows * maze.cols;
+        let start = Instant::now();
+        let r = simulate(&maze, &starts, spec, Record::default())?;
+        t.secs += start.elapsed().as_secs_f64();
+        t.steps += u64::from(r.rounds) * agents as u64;
+    }
+    Ok(t)
+}
+
 /// Agent-steps per second of `kind` on `runs` generated mazes of `size` for each `p`.
 pub fn steps_per_second(
     kind: MethodKind,
@@ -65,30 +95,14 @@ pub fn steps_per_second(
     agents: usize,
     p: f64,
     runs: u32,
-) -> Result<f64, String> {
-    let spec = MethodSpec {
-        kind,
-        params: Params::default(),
-        field,
-        view_range: 2,
-        round_limit: None,
-        faults: Default::default(),
-    };
-    let mut steps = 0u64;
-    let mut secs = 0.0;
-    for run in 0..runs {
-        let (maze, starts) = Maze::generate(size, p, agents, 0xbe9c_0000 + u64::from(run))
-            .map_err(|e| e.to_string())?;
-        let t = Instant::now();
-        let r = simulate(&maze, &starts, &spec, Record::default()).map_err(|e| e.to_string())?;
-        secs += t.elapsed().as_secs_f64();
-        steps += u64::from(r.rounds) * agents as u64;
-    }
-    Ok(steps as f64 / secs.max(1e-12))
+) -> anyhow::Result<f64> {
+    let spec = MethodSpec::new(kind).with_field(field);
+    let t = time_runs(&spec, (size, p, agents), runs, 0xbe9c_0000)?;
+    Ok(t.steps as f64 / t.secs.max(1e-12))
 }
 
 /// The whole benchmark as Markdown.
-pub fn report(golden_dir: &Path, repeats: u32, runs: u32) -> Result<String, String> {
+pub fn report(golden_dir: &Path, repeats: u32, runs: u32) -> anyhow::Result<String> {
     let mut md = String::new();
     let timings = time_goldens(golden_dir, repeats)?;
     let _ = writeln!(
@@ -185,7 +199,7 @@ struct FieldTally {
 /// other type picks the same cell from the same state; then whole runs of each type, their
 /// rounds and whether the trace is identical. Scenarios: the hedac goldens in `golden_dir`
 /// and `runs` generated 15x15 mazes per density (agents 1, 2, 4, 6, 8, 10 in turn).
-pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
+pub fn hedac_fields(golden_dir: &Path, runs: u32) -> anyhow::Result<String> {
     use mazeswarm_core::grid::Grid;
     use mazeswarm_core::methods::Hedac;
     use mazeswarm_core::search::Bfs;
@@ -196,7 +210,7 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
     let mut sets: Vec<(String, Vec<Case>)> = Vec::new();
     let mut goldens = Vec::new();
     let mut files: Vec<_> = std::fs::read_dir(golden_dir)
-        .map_err(|e| format!("{}: {e}", golden_dir.display()))?
+        .with_context(|| golden_dir.display().to_string())?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             p.file_name()
@@ -206,7 +220,7 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
         .collect();
     files.sort();
     for f in files {
-        let s = Scenario::from_file(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+        let s = Scenario::from_file(&f).with_context(|| f.display().to_string())?;
         goldens.push((Maze::from_rows(&s.maze), s.starts));
     }
     sets.push((format!("hedac goldens ({})", goldens.len()), goldens));
@@ -216,7 +230,7 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
             let agents = [1, 2, 4, 6, 8, 10][run as usize % 6];
             v.push(
                 Maze::generate(15, p, agents, 0x4ed0_0000 + u64::from(run))
-                    .map_err(|e| e.to_string())?,
+                    .with_context(|| format!("size 15 p {p} agents {agents}"))?,
             );
         }
         sets.push((format!("15x15, p = {p} ({runs})"), v));
@@ -230,15 +244,24 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
         let mut tfx = FieldTally::default();
         let mut t64 = FieldTally::default();
         for (maze, starts) in cases {
-            let mut grid: Grid<C> = maze.to_grid().map_err(|e| e.to_string())?;
+            let mut grid: Grid<C> = maze.to_grid()?;
             let d = grid.dims();
             let cells: Vec<Cell> = starts.iter().filter_map(|&(r, c)| d.cell(r, c)).collect();
-            let mut ex: Box<Explorer<C, A, Hedac<f64, C>>> = Box::new(
-                Explorer::new(&grid, &cells, Hedac::new(10.0, 100), Config::default())
-                    .map_err(|e| e.to_string())?,
+            // The parameters of `MethodSpec::new(MethodKind::Hedac)`, which the whole runs
+            // below use, in the three number types side by side.
+            let (alpha, iterations) = (
+                Params::default().hedac_alpha,
+                Params::default().hedac_iterations,
             );
-            let mut h32: Box<Hedac<f32, C>> = Box::new(Hedac::new(10.0, 100));
-            let mut hfx: Box<Hedac<fixed::types::I16F16, C>> = Box::new(Hedac::new(10.0, 100));
+            let mut ex: Box<Explorer<C, A, Hedac<f64, C>>> = Box::new(Explorer::new(
+                &grid,
+                &cells,
+                Hedac::new(alpha, iterations),
+                Config::default(),
+            )?);
+            let mut h32: Box<Hedac<f32, C>> = Box::new(Hedac::new(alpha, iterations));
+            let mut hfx: Box<Hedac<fixed::types::I16F16, C>> =
+                Box::new(Hedac::new(alpha, iterations));
             let mut bfs: Box<Bfs<C>> = Box::new(Bfs::new());
             let Ok(()) = ex.begin(&mut grid);
             loop {
@@ -264,24 +287,15 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> Result<String, String> {
                 trace: true,
                 on_round: None,
             };
-            let spec = |field| MethodSpec {
-                kind: MethodKind::Hedac,
-                params: Params::default(),
-                field,
-                view_range: 2,
-                round_limit: None,
-                faults: Default::default(),
-            };
-            let r64 = simulate(maze, starts, &spec(FieldType::F64), record())
-                .map_err(|e| e.to_string())?;
+            let spec = |field| MethodSpec::new(MethodKind::Hedac).with_field(field);
+            let r64 = simulate(maze, starts, &spec(FieldType::F64), record())?;
             t64.rounds += u64::from(r64.rounds);
-            t64.explored += u32::from(r64.stopped == "explored");
+            t64.explored += u32::from(r64.stopped == StopReason::Explored);
             for (t, field) in [(&mut t32, FieldType::F32), (&mut tfx, FieldType::Fixed)] {
-                let r =
-                    simulate(maze, starts, &spec(field), record()).map_err(|e| e.to_string())?;
+                let r = simulate(maze, starts, &spec(field), record())?;
                 t.rounds += u64::from(r.rounds);
                 t.identical_runs += u32::from(r.trace == r64.trace);
-                t.explored += u32::from(r.stopped == "explored");
+                t.explored += u32::from(r.stopped == StopReason::Explored);
             }
         }
         let n = cases.len().max(1) as f64;
@@ -317,7 +331,7 @@ pub fn scaling(
     agents: usize,
     p: f64,
     runs: u32,
-) -> Result<(String, Vec<ScalingPoint>), String> {
+) -> anyhow::Result<(String, Vec<ScalingPoint>)> {
     let mut md = format!(
         "| method |{}\n|---|{}\n",
         sizes
@@ -333,27 +347,9 @@ pub fn scaling(
     for m in MethodKind::ALL {
         let mut line = format!("| {m} |");
         for &size in sizes {
-            let spec = MethodSpec {
-                kind: m,
-                params: Params::default(),
-                field: FieldType::F64,
-                view_range: 2,
-                round_limit: None,
-                faults: Default::default(),
-            };
-            let (mut steps, mut secs, mut cells) = (0u64, 0.0, 0usize);
-            for run in 0..runs {
-                let (maze, starts) = Maze::generate(size, p, agents, 0x5ca1_0000 + u64::from(run))
-                    .map_err(|e| e.to_string())?;
-                cells = maze.rows * maze.cols;
-                let t = Instant::now();
-                let r = simulate(&maze, &starts, &spec, Record::default())
-                    .map_err(|e| e.to_string())?;
-                secs += t.elapsed().as_secs_f64();
-                steps += u64::from(r.rounds) * agents as u64;
-            }
-            let per_step = secs / steps.max(1) as f64;
-            points.push((m.name().to_owned(), cells as f64, per_step));
+            let t = time_runs(&MethodSpec::new(m), (size, p, agents), runs, 0x5ca1_0000)?;
+            let per_step = t.secs / t.steps.max(1) as f64;
+            points.push((m.name().to_owned(), t.cells as f64, per_step));
             let _ = write!(line, " {:.2} µs |", per_step * 1e6);
         }
         let _ = writeln!(md, "{line}");

@@ -56,16 +56,40 @@ impl Default for GifOptions {
     }
 }
 
+/// Why a GIF cannot be made or written: one line naming the problem.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GifError(pub String);
+
+impl std::fmt::Display for GifError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for GifError {}
+
+impl From<String> for GifError {
+    fn from(s: String) -> Self {
+        GifError(s)
+    }
+}
+
+impl From<&str> for GifError {
+    fn from(s: &str) -> Self {
+        GifError(s.to_owned())
+    }
+}
+
 /// The image size for a `rows x cols` maze, or why it is too large.
-pub fn image_size(rows: usize, cols: usize, cell: u16) -> Result<(usize, usize), String> {
+pub fn image_size(rows: usize, cols: usize, cell: u16) -> Result<(usize, usize), GifError> {
     let cell = usize::from(cell.max(1));
     let (w, h) = (cols * cell, rows * cell + TITLE_H);
     if w > MAX_PIXELS || h > MAX_PIXELS {
         let fit = ((MAX_PIXELS - TITLE_H) / rows.max(cols).max(1)).max(1);
-        return Err(format!(
+        return Err(GifError(format!(
             "a {rows}x{cols} maze with --gif-cell {cell} makes a {w}x{h} GIF, larger than \
              {MAX_PIXELS} pixels a side: use --gif-cell {fit} or less"
-        ));
+        )));
     }
     Ok((w.max(MIN_W), h))
 }
@@ -153,9 +177,12 @@ impl std::fmt::Debug for GifWriter {
 impl GifWriter {
     /// Starts a GIF at `path`: creates its temporary file now, so that a directory that
     /// cannot be written is reported before the run.
-    pub fn create(path: &Path, opts: GifOptions) -> Result<GifWriter, String> {
+    pub fn create(path: &Path, opts: GifOptions) -> Result<GifWriter, GifError> {
         if path.as_os_str().is_empty() || path.is_dir() {
-            return Err(format!("--gif {}: not a file name", path.display()));
+            return Err(GifError(format!(
+                "--gif {}: not a file name",
+                path.display()
+            )));
         }
         let tmp = PathBuf::from(format!("{}.tmp", path.display()));
         let file = File::create(&tmp).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -192,7 +219,7 @@ impl GifWriter {
     fn add(&mut self, s: &RoundState, title: &str) -> Result<(), String> {
         let err = |e: ::gif::EncodingError| format!("{}: {e}", self.tmp.display());
         if self.enc.is_none() {
-            self.size = image_size(s.rows, s.cols, self.opts.cell)?;
+            self.size = image_size(s.rows, s.cols, self.opts.cell).map_err(|e| e.0)?;
             let (w, h) = self.size;
             let file = self.file.take().ok_or("the GIF was already finished")?;
             let mut enc = ::gif::Encoder::new(BufWriter::new(file), w as u16, h as u16, &palette())
@@ -361,9 +388,9 @@ impl GifWriter {
     }
 
     /// Writes the last frame (held longer) and the trailer, and renames the file into place.
-    pub fn finish(mut self) -> Result<(), String> {
+    pub fn finish(mut self) -> Result<(), GifError> {
         if let Some(e) = self.error.take() {
-            return Err(e);
+            return Err(GifError(e));
         }
         let mut last = self
             .pending
@@ -408,7 +435,7 @@ mod tests {
         assert_eq!(image_size(15, 15, 16), Ok((300, 15 * 16 + TITLE_H)));
         assert_eq!(image_size(63, 63, 16), Ok((1008, 1008 + TITLE_H)));
         let e = image_size(255, 255, 32).unwrap_err();
-        assert!(e.contains("--gif-cell 15 or less"), "{e}");
+        assert!(e.0.contains("--gif-cell 15 or less"), "{e}");
     }
 
     #[test]

@@ -9,7 +9,7 @@ use std::path::Path;
 
 use crate::plot;
 use crate::stats::Summary;
-use crate::sweep::{Group, RunRow, SweepConfig, Variant};
+use crate::sweep::{Group, RunRow, SweepConfig, SweepError, Variant};
 
 /// The lambda the paper uses for cu_new, which every other lambda is compared with.
 pub const PAPER_LAMBDA: f64 = 0.2;
@@ -68,7 +68,7 @@ pub fn cells(cfg: &SweepConfig, rows: &[RunRow]) -> Vec<Cell> {
     }
     // (group key, lambda bits) -> run -> rounds.
     let mut by: BTreeMap<(usize, u64, usize, u64), BTreeMap<u32, f64>> = BTreeMap::new();
-    for r in rows.iter().filter(|r| r.fault == "none") {
+    for r in rows.iter().filter(|r| r.fault.is_none()) {
         if let Some(l) = r.lambda {
             if vars
                 .iter()
@@ -121,7 +121,11 @@ pub fn cells(cfg: &SweepConfig, rows: &[RunRow]) -> Vec<Cell> {
 }
 
 /// The study's section of `report.md`, with its heat map drawn into `plots/`.
-pub fn section(plots: &Path, cfg: &SweepConfig, rows: &[RunRow]) -> Result<Option<String>, String> {
+pub fn section(
+    plots: &Path,
+    cfg: &SweepConfig,
+    rows: &[RunRow],
+) -> Result<Option<String>, SweepError> {
     let cells = cells(cfg, rows);
     if cells.is_empty() {
         return Ok(None);
@@ -205,14 +209,16 @@ pub fn section(plots: &Path, cfg: &SweepConfig, rows: &[RunRow]) -> Result<Optio
         .collect();
     let stem = "lambda-best".to_owned();
     let title = "Best lambda per cell (* distinguishable from 0.2; rounds vs 0.2)".to_owned();
+    let path = plots.join(&stem);
     plot::heatmap(
-        &plots.join(&stem),
+        &path,
         &title,
         (&row_labels, &col_labels),
         "agents",
         &grid,
         (0.0, 1.0),
-    )?;
+    )
+    .map_err(SweepError::plot(&path))?;
     let _ = writeln!(
         md,
         "![{title}](plots/{stem}.png)\n\n([SVG](plots/{stem}.svg))\n"
@@ -239,8 +245,8 @@ mod tests {
             efficiency: 0.0,
             map_quality: 1.0,
             coverage: 1.0,
-            stopped: "explored".into(),
-            fault: "none".into(),
+            stopped: mazeswarm_core::StopReason::Explored,
+            fault: crate::sim::Faults::default(),
             unreachable_left: 0,
             planning_s: None,
             exploration_time_s: None,

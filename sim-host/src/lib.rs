@@ -7,12 +7,14 @@ pub mod bench;
 pub mod energy;
 pub mod gif;
 pub mod lambda;
+pub mod metric;
 pub mod scenario;
 pub mod sim;
 
 pub use scenario::{Scenario, ScenarioError};
 pub use sim::{
-    FieldType, Maze, MethodSpec, Record, RunResult, SimError, replay, replay_line, simulate,
+    FieldType, Maze, MethodSpec, Record, ReplayError, RunResult, SimError, replay, replay_line,
+    simulate,
 };
 pub mod plot;
 
@@ -23,17 +25,17 @@ pub fn golden_dir() -> std::path::PathBuf {
 }
 
 /// `dir`, or the repository's golden scenarios; an error naming the directory if it is absent.
-pub fn goldens_or_default(dir: Option<&std::path::Path>) -> Result<std::path::PathBuf, String> {
+pub fn goldens_or_default(dir: Option<&std::path::Path>) -> anyhow::Result<std::path::PathBuf> {
     let d = dir.map_or_else(golden_dir, std::path::Path::to_path_buf);
     if d.is_dir() {
         Ok(d)
     } else if dir.is_some() {
-        Err(format!("--goldens {}: no such directory", d.display()))
+        anyhow::bail!("--goldens {}: no such directory", d.display())
     } else {
-        Err(format!(
+        anyhow::bail!(
             "the golden scenarios are not at {} (a checkout's data/reference/golden); pass --goldens DIR",
             d.display()
-        ))
+        )
     }
 }
 pub mod report;

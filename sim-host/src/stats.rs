@@ -1,48 +1,14 @@
-//! Statistics of a sweep: per-group summaries with 95% confidence intervals, Copeland
-//! ranking (docs/model.md §8), the paired comparison with cu_new, and the paper's table.
+//! Statistics of a sweep: per-group summaries of every [`Metric`] with 95% confidence
+//! intervals, Copeland ranking (docs/model.md §8), and the paper's table to compare with.
+//! (The paired comparison with cu_new and the fault effects are computed where the report
+//! shows them, in [`report`](crate::report).)
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::metric::Metric;
 use crate::sweep::{Group, RunRow, SweepConfig, Variant};
-
-/// The metrics summarised, with whether larger is better.
-pub const METRICS: [(&str, bool); 8] = [
-    ("rounds", false),
-    ("cost", false),
-    ("efficiency", true),
-    ("energy_j", false),
-    ("exploration_time_s", false),
-    ("planning_s", false),
-    ("map_quality", true),
-    ("coverage", true),
-];
-
-/// The metrics Copeland ranks.
-pub const RANKED: [&str; 5] = [
-    "rounds",
-    "cost",
-    "efficiency",
-    "energy_j",
-    "exploration_time_s",
-];
-
-/// A metric's value in a row (`None` for a timing not measured).
-pub fn value(r: &RunRow, metric: &str) -> Option<f64> {
-    match metric {
-        "rounds" => Some(f64::from(r.rounds)),
-        "cost" => Some(r.cost as f64),
-        "efficiency" => Some(r.efficiency),
-        "energy_j" => Some(r.energy_j),
-        "exploration_time_s" => r.exploration_time_s,
-        "planning_s" => r.planning_s,
-        "map_quality" => Some(r.map_quality),
-        "coverage" => Some(r.coverage),
-        "explored" => Some(f64::from(u8::from(r.stopped == "explored"))),
-        _ => None,
-    }
-}
 
 /// Count, mean, sample standard deviation, standard error and 95% interval.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -123,8 +89,8 @@ pub struct SummaryRow {
     pub obstacle_prob: f64,
     /// Agents.
     pub agents: usize,
-    /// Metric name (`explored` is the completion rate).
-    pub metric: String,
+    /// The metric (`explored` is the completion rate).
+    pub metric: Metric,
     /// Samples.
     pub count: usize,
     /// Mean.
@@ -140,12 +106,7 @@ pub struct SummaryRow {
 }
 
 fn matches(r: &RunRow, v: &Variant, g: &Group) -> bool {
-    r.fault == "none"
-        && r.method == v.method.name()
-        && r.lambda == v.lambda
-        && r.size == g.size
-        && r.obstacle_prob == g.p
-        && r.agents == g.agents
+    r.fault.is_none() && r.is_of(v, g)
 }
 
 /// Summaries of every metric for every variant and group, in the configuration's order.
@@ -157,8 +118,8 @@ pub fn summarise(cfg: &SweepConfig, rows: &[RunRow]) -> Vec<SummaryRow> {
             if sel.is_empty() {
                 continue;
             }
-            for metric in METRICS.iter().map(|m| m.0).chain(["explored"]) {
-                let xs: Vec<f64> = sel.iter().filter_map(|r| value(r, metric)).collect();
+            for metric in Metric::ALL {
+                let xs: Vec<f64> = sel.iter().filter_map(|r| metric.value(r)).collect();
                 if xs.is_empty() {
                     continue;
                 }
@@ -169,7 +130,7 @@ pub fn summarise(cfg: &SweepConfig, rows: &[RunRow]) -> Vec<SummaryRow> {
                     size: g.size,
                     obstacle_prob: g.p,
                     agents: g.agents,
-                    metric: metric.to_owned(),
+                    metric,
                     count: s.count,
                     mean: s.mean,
                     std: s.std,
@@ -188,7 +149,7 @@ pub fn find<'a>(
     sum: &'a [SummaryRow],
     v: &Variant,
     g: &Group,
-    metric: &str,
+    metric: Metric,
 ) -> Option<&'a SummaryRow> {
     sum.iter().find(|s| {
         s.method == v.method.name()
@@ -201,7 +162,7 @@ pub fn find<'a>(
 }
 
 /// The mean of `metric` for `v` in group `g`, from summaries.
-pub fn mean_of(sum: &[SummaryRow], v: &Variant, g: &Group, metric: &str) -> Option<f64> {
+pub fn mean_of(sum: &[SummaryRow], v: &Variant, g: &Group, metric: Metric) -> Option<f64> {
     find(sum, v, g, metric).map(|s| s.mean)
 }
 
@@ -242,7 +203,7 @@ pub fn copeland(means: &[Vec<f64>], larger_is_better: bool) -> Vec<f64> {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CopelandRow {
     /// Metric.
-    pub metric: String,
+    pub metric: Metric,
     /// Method.
     pub method: String,
     /// Lambda.
@@ -258,8 +219,8 @@ pub struct CopelandRow {
 /// Copeland points of every variant per metric, size and obstacle probability, and totals.
 pub fn copeland_table(cfg: &SweepConfig, sum: &[SummaryRow]) -> Vec<CopelandRow> {
     let mut out = Vec::new();
-    for metric in RANKED {
-        let larger = METRICS.iter().any(|&(m, l)| m == metric && l);
+    for metric in Metric::RANKED {
+        let larger = metric.larger_is_better();
         for &size in &cfg.sizes {
             let mut total = vec![0.0; cfg.variants.len()];
             let mut any = false;
@@ -285,7 +246,7 @@ pub fn copeland_table(cfg: &SweepConfig, sum: &[SummaryRow]) -> Vec<CopelandRow>
                 for (i, v) in cfg.variants.iter().enumerate() {
                     total[i] += pts[i];
                     out.push(CopelandRow {
-                        metric: metric.to_owned(),
+                        metric,
                         method: v.method.name().to_owned(),
                         lambda: v.lambda,
                         size,
@@ -297,7 +258,7 @@ pub fn copeland_table(cfg: &SweepConfig, sum: &[SummaryRow]) -> Vec<CopelandRow>
             if any {
                 for (i, v) in cfg.variants.iter().enumerate() {
                     out.push(CopelandRow {
-                        metric: metric.to_owned(),
+                        metric,
                         method: v.method.name().to_owned(),
                         lambda: v.lambda,
                         size,
@@ -346,15 +307,60 @@ pub struct PaperRow {
 /// sweep and report can compare with it from any working directory.
 pub const PAPER_15X15: &str = include_str!("../../data/reference/paper-15x15.csv");
 
+/// Why a paper table could not be read.
+#[derive(Debug)]
+pub enum PaperError {
+    /// The file could not be read.
+    Read {
+        /// Which.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The text is not a table in the form of `paper-15x15.csv`.
+    NotATable {
+        /// The file, if it was one.
+        path: Option<PathBuf>,
+        /// What the CSV reader said (`None`: the table has no rows).
+        source: Option<csv::Error>,
+    },
+}
+
+impl std::fmt::Display for PaperError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PaperError::Read { path, source } => write!(f, "{}: {source}", path.display()),
+            PaperError::NotATable { path, source } => {
+                if let Some(p) = path {
+                    write!(f, "{}: ", p.display())?;
+                }
+                match source {
+                    Some(e) => write!(f, "not a paper table: {e}"),
+                    None => f.write_str("not a paper table: no rows"),
+                }
+            }
+        }
+    }
+}
+
+/// The message names the cause, so there is no separate source.
+impl std::error::Error for PaperError {}
+
 /// Parses a table in the form of `paper-15x15.csv`. An empty table is an error: a file that
 /// compares with nothing is almost surely the wrong file.
-pub fn parse_paper(text: &str) -> Result<Vec<PaperRow>, String> {
+pub fn parse_paper(text: &str) -> Result<Vec<PaperRow>, PaperError> {
     let rows: Vec<PaperRow> = csv::Reader::from_reader(text.as_bytes())
         .deserialize()
         .collect::<Result<_, _>>()
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| PaperError::NotATable {
+            path: None,
+            source: Some(e),
+        })?;
     if rows.is_empty() {
-        return Err("no rows".into());
+        return Err(PaperError::NotATable {
+            path: None,
+            source: None,
+        });
     }
     Ok(rows)
 }
@@ -366,18 +372,27 @@ pub fn builtin_paper() -> Vec<PaperRow> {
 }
 
 /// Reads a paper table from a file; a missing or malformed file is an error naming it.
-pub fn read_paper(path: &Path) -> Result<Vec<PaperRow>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    parse_paper(&text).map_err(|e| format!("{}: not a paper table: {e}", path.display()))
+pub fn read_paper(path: &Path) -> Result<Vec<PaperRow>, PaperError> {
+    let text = std::fs::read_to_string(path).map_err(|source| PaperError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_paper(&text).map_err(|e| match e {
+        PaperError::NotATable { source, .. } => PaperError::NotATable {
+            path: Some(path.to_path_buf()),
+            source,
+        },
+        other => other,
+    })
 }
 
 impl PaperRow {
     /// The paper's mean and standard deviation of a metric.
-    pub fn metric(&self, m: &str) -> Option<(f64, f64)> {
+    pub fn metric(&self, m: Metric) -> Option<(f64, f64)> {
         match m {
-            "rounds" => Some((self.rounds_mean, self.rounds_std)),
-            "cost" => Some((self.cost_mean, self.cost_std)),
-            "efficiency" => Some((self.efficiency_mean, self.efficiency_std)),
+            Metric::Rounds => Some((self.rounds_mean, self.rounds_std)),
+            Metric::Cost => Some((self.cost_mean, self.cost_std)),
+            Metric::Efficiency => Some((self.efficiency_mean, self.efficiency_std)),
             _ => None,
         }
     }
@@ -422,10 +437,10 @@ mod tests {
         for r in &paper {
             let kind: MethodKind = r.method.parse().unwrap();
             for (metric, mean) in [
-                ("rounds", r.rounds_mean),
-                ("cost", r.cost_mean),
-                ("efficiency", r.efficiency_mean),
-                ("exploration_time_s", r.experiment_time_mean_s),
+                (Metric::Rounds, r.rounds_mean),
+                (Metric::Cost, r.cost_mean),
+                (Metric::Efficiency, r.efficiency_mean),
+                (Metric::ExplorationTimeS, r.experiment_time_mean_s),
             ] {
                 sum.push(SummaryRow {
                     method: r.method.clone(),
@@ -433,7 +448,7 @@ mod tests {
                     size: 15,
                     obstacle_prob: r.obstacle_prob,
                     agents: r.agents,
-                    metric: metric.to_owned(),
+                    metric,
                     count: r.runs,
                     mean,
                     std: 0.0,
@@ -444,17 +459,17 @@ mod tests {
             }
         }
         let table = copeland_table(&cfg, &sum);
-        let total = |metric: &str, method: &str| {
+        let total = |metric: Metric, method: &str| {
             table
                 .iter()
                 .find(|r| r.metric == metric && r.method == method && r.obstacle_prob == "total")
                 .unwrap()
                 .points
         };
-        for m in ["rounds", "cost", "efficiency"] {
+        for m in [Metric::Rounds, Metric::Cost, Metric::Efficiency] {
             assert_eq!(total(m, "cu_new"), 12.0, "{m}");
         }
-        assert_eq!(total("exploration_time_s", "cu_new"), 11.5);
-        assert_eq!(total("exploration_time_s", "nf"), 10.5);
+        assert_eq!(total(Metric::ExplorationTimeS, "cu_new"), 11.5);
+        assert_eq!(total(Metric::ExplorationTimeS, "nf"), 10.5);
     }
 }

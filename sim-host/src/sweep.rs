@@ -7,12 +7,12 @@
 
 use std::path::{Path, PathBuf};
 
-use mazeswarm_core::MethodKind;
 use mazeswarm_core::methods::Params;
+use mazeswarm_core::{MethodKind, SetupError, StopReason};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::sim::{Faults, FieldType, Maze, MethodSpec, Record, simulate};
+use crate::sim::{Faults, FieldType, Maze, MethodSpec, Record, SimError, StopReasonDef, simulate};
 
 /// A method with its lambda: one line of every table and plot.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -226,10 +226,6 @@ pub fn maze_seed(seed: u64, group: &Group, run: u32) -> u64 {
     h
 }
 
-fn no_fault() -> String {
-    "none".to_owned()
-}
-
 /// One row of `runs.csv`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunRow {
@@ -257,11 +253,12 @@ pub struct RunRow {
     pub map_quality: f64,
     /// Known interior / interior cells.
     pub coverage: f64,
-    /// Stop reason.
-    pub stopped: String,
-    /// Fault setting (`none`, `fail0@10`, `loss0.2`).
-    #[serde(default = "no_fault")]
-    pub fault: String,
+    /// Stop reason (`explored`, `stuck`, `stalled`, `round_limit`).
+    #[serde(with = "StopReasonDef")]
+    pub stopped: StopReason,
+    /// Fault setting (`none`, `fail0@10`, `loss0.2`: [`Faults::label`]).
+    #[serde(default, with = "crate::sim::fault_label")]
+    pub fault: Faults,
     /// Unknown cells no working agent could reach at the end.
     #[serde(default)]
     pub unreachable_left: usize,
@@ -296,6 +293,20 @@ type Scenario = (Group, u32, u64, Maze, Vec<(usize, usize)>);
 pub type RunKey = (String, Option<u64>, usize, u64, usize, u32);
 
 impl RunRow {
+    /// The row's (size, p, agents) group.
+    pub fn group(&self) -> Group {
+        Group {
+            size: self.size,
+            p: self.obstacle_prob,
+            agents: self.agents,
+        }
+    }
+
+    /// True for a run of variant `v` in group `g` (any fault setting).
+    pub fn is_of(&self, v: &Variant, g: &Group) -> bool {
+        self.method == v.method.name() && self.lambda == v.lambda && self.group() == *g
+    }
+
     /// The row's identity apart from its fault setting.
     pub fn key(&self) -> RunKey {
         (
@@ -309,8 +320,152 @@ impl RunRow {
     }
 }
 
-/// What went wrong in a sweep.
-pub type SweepError = String;
+/// What went wrong in a sweep, or in writing or reading its outputs.
+#[derive(Debug)]
+pub enum SweepError {
+    /// A group's maze could not be generated.
+    Maze {
+        /// The group.
+        group: Group,
+        /// Why.
+        source: SetupError,
+    },
+    /// An exploration could not be made.
+    Sim(SimError),
+    /// A file or directory could not be read or written.
+    Io {
+        /// Which.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A CSV file could not be read or written.
+    Csv {
+        /// Which file (`None`: in memory).
+        path: Option<PathBuf>,
+        /// The line of a bad row (the header is line 1).
+        line: Option<usize>,
+        /// Why.
+        source: csv::Error,
+    },
+    /// A JSON file could not be read or written.
+    Json {
+        /// Which.
+        path: PathBuf,
+        /// Why.
+        source: serde_json::Error,
+    },
+    /// A figure could not be drawn.
+    Plot {
+        /// The figure's path without extension.
+        path: PathBuf,
+        /// What the plotting library said.
+        message: String,
+    },
+    /// `merge`: a shard's settings differ from the first's.
+    SettingsDiffer {
+        /// The shard.
+        dir: PathBuf,
+        /// The first shard.
+        first: PathBuf,
+    },
+    /// `merge`: no directories.
+    NothingToMerge,
+    /// `merge`: a run is in several shards.
+    InSeveralShards {
+        /// The run.
+        run: u32,
+        /// Its method.
+        method: String,
+        /// Its group.
+        group: Group,
+    },
+    /// `merge`: the shards do not add up to the sweep.
+    Incomplete {
+        /// Runs the shards hold.
+        held: usize,
+        /// Runs the sweep has.
+        total: usize,
+        /// The shards given.
+        shards: Vec<Option<(u32, u32)>>,
+    },
+}
+
+impl SweepError {
+    /// An I/O error on `path`.
+    pub fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
+        move |source| SweepError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// A plotting error on the figure `path`.
+    pub fn plot(path: &Path) -> impl FnOnce(String) -> SweepError + '_ {
+        move |message| SweepError::Plot {
+            path: path.to_path_buf(),
+            message,
+        }
+    }
+}
+
+impl std::fmt::Display for SweepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SweepError::Maze { group: g, source } => {
+                write!(f, "size {} p {} agents {}: {source}", g.size, g.p, g.agents)
+            }
+            SweepError::Sim(e) => e.fmt(f),
+            SweepError::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            SweepError::Csv { path, line, source } => {
+                if let Some(p) = path {
+                    write!(f, "{}: ", p.display())?;
+                }
+                if let Some(l) = line {
+                    write!(f, "row {l}: ")?;
+                }
+                source.fmt(f)
+            }
+            SweepError::Json { path, source } => write!(f, "{}: {source}", path.display()),
+            SweepError::Plot { path, message } => write!(f, "{}: {message}", path.display()),
+            SweepError::SettingsDiffer { dir, first } => write!(
+                f,
+                "{}: its sweep settings differ from {}'s",
+                dir.display(),
+                first.display()
+            ),
+            SweepError::NothingToMerge => f.write_str("no directories to merge"),
+            SweepError::InSeveralShards { run, method, group } => write!(
+                f,
+                "run {run} of {method} (size {}, p {}, {} agents) is in more than one shard",
+                group.size, group.p, group.agents
+            ),
+            SweepError::Incomplete {
+                held,
+                total,
+                shards,
+            } => write!(
+                f,
+                "the shards hold {held} runs of the {total} the sweep has (shards given: {})",
+                shards
+                    .iter()
+                    .map(|s| s.map_or("whole".to_owned(), |(k, n)| format!("{k}/{n}")))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        }
+    }
+}
+
+/// The message names the cause (`path: what went wrong`), so there is no separate source:
+/// an error chain printed with its sources would say it twice.
+impl std::error::Error for SweepError {}
+
+impl From<SimError> for SweepError {
+    fn from(e: SimError) -> Self {
+        SweepError::Sim(e)
+    }
+}
 
 /// Runs the sweep; `progress` is called after every exploration.
 pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow>, SweepError> {
@@ -328,7 +483,7 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
             let s = maze_seed(cfg.seed, &g, r);
             Maze::generate(g.size, g.p, g.agents, s)
                 .map(|(m, st)| (g, r, s, m, st))
-                .map_err(|e| format!("size {} p {} agents {}: {e}", g.size, g.p, g.agents))
+                .map_err(|source| SweepError::Maze { group: g, source })
         })
         .collect::<Result<_, _>>()?;
     let conditions = cfg.conditions();
@@ -355,9 +510,7 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                 round_limit: None,
                 faults,
             };
-            let res = simulate(maze, starts, &spec, Record::default())
-                .map_err(|e| e.to_string())?
-                .priced(&energy);
+            let res = simulate(maze, starts, &spec, Record::default())?.priced(&energy);
             progress();
             Ok((
                 i,
@@ -375,8 +528,8 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                     efficiency: res.efficiency,
                     map_quality: res.map_quality,
                     coverage: res.coverage,
-                    stopped: res.stopped.to_owned(),
-                    fault: faults.label(),
+                    stopped: res.stopped,
+                    fault: faults,
                     unreachable_left: res.unreachable_left,
                     planning_s: cfg.timing.then_some(res.planning_s),
                     exploration_time_s: cfg.timing.then_some(res.exploration_time_s),
@@ -400,10 +553,11 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
     Ok(rows.into_iter().map(|(_, _, r)| r).collect())
 }
 
-/// Sorts rows into the canonical order of `cfg` (group, variant, run).
+/// Sorts rows into the canonical order of `cfg`, the order [`run`] returns: group, then fault
+/// condition (the fault-free one first), then variant, then run.
 pub fn sort_rows(cfg: &SweepConfig, rows: &mut [RunRow]) {
     let groups = cfg.groups();
-    let conditions: Vec<String> = cfg.conditions().iter().map(Faults::label).collect();
+    let conditions = cfg.conditions();
     let key = |r: &RunRow| {
         let f = conditions
             .iter()
@@ -437,29 +591,45 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     })
 }
 
-/// `runs.csv` as bytes.
-pub fn runs_csv(rows: &[RunRow]) -> Result<Vec<u8>, SweepError> {
+/// `rows` as CSV bytes, a header first (`runs.csv`, `summary.csv`, `copeland.csv`).
+pub fn csv_bytes<T: Serialize>(rows: &[T]) -> Result<Vec<u8>, SweepError> {
+    let csv = |source| SweepError::Csv {
+        path: None,
+        line: None,
+        source,
+    };
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
-        w.serialize(r).map_err(|e| e.to_string())?;
+        w.serialize(r).map_err(csv)?;
     }
-    w.into_inner().map_err(|e| e.to_string())
+    w.into_inner()
+        .map_err(|e| csv(csv::Error::from(e.into_error())))
+}
+
+/// `runs.csv` as bytes.
+pub fn runs_csv(rows: &[RunRow]) -> Result<Vec<u8>, SweepError> {
+    csv_bytes(rows)
 }
 
 /// Reads a `runs.csv`.
 pub fn read_runs(path: &Path) -> Result<Vec<RunRow>, SweepError> {
-    let mut rd = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let csv = |line, source| SweepError::Csv {
+        path: Some(path.to_path_buf()),
+        line,
+        source,
+    };
+    let mut rd = csv::Reader::from_path(path).map_err(|e| csv(None, e))?;
     rd.deserialize()
         .enumerate()
-        .map(|(i, r)| r.map_err(|e| format!("{}: row {}: {e}", path.display(), i + 2)))
+        .map(|(i, r)| r.map_err(|e| csv(Some(i + 2), e)))
         .collect()
 }
 
 /// Reads `sweep.json` from a sweep's output directory.
 pub fn read_config(dir: &Path) -> Result<SweepConfig, SweepError> {
     let p = dir.join("sweep.json");
-    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))
+    let text = std::fs::read_to_string(&p).map_err(SweepError::io(&p))?;
+    serde_json::from_str(&text).map_err(|source| SweepError::Json { path: p, source })
 }
 
 /// Joins the shards in `dirs`: the same configuration apart from the shard, disjoint runs,
@@ -477,39 +647,34 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(SweepConfig, Vec<RunRow>), SweepError>
         match &cfg {
             None => cfg = Some(unsharded),
             Some(first) if *first != unsharded => {
-                return Err(format!(
-                    "{}: its sweep settings differ from {}'s",
-                    d.display(),
-                    dirs[0].display()
-                ));
+                return Err(SweepError::SettingsDiffer {
+                    dir: d.clone(),
+                    first: dirs[0].clone(),
+                });
             }
             Some(_) => {}
         }
         shards.push(c.shard);
         rows.extend(read_runs(&d.join("runs.csv"))?);
     }
-    let cfg = cfg.ok_or("no directories to merge")?;
+    let cfg = cfg.ok_or(SweepError::NothingToMerge)?;
     let mut seen = std::collections::HashSet::new();
     for r in &rows {
-        let key = (r.key(), r.fault.clone());
+        let key = (r.key(), r.fault.label());
         if !seen.insert(key) {
-            return Err(format!(
-                "run {} of {} (size {}, p {}, {} agents) is in more than one shard",
-                r.run, r.method, r.size, r.obstacle_prob, r.agents
-            ));
+            return Err(SweepError::InSeveralShards {
+                run: r.run,
+                method: r.method.clone(),
+                group: r.group(),
+            });
         }
     }
     if rows.len() != cfg.len() {
-        return Err(format!(
-            "the shards hold {} runs of the {} the sweep has (shards given: {})",
-            rows.len(),
-            cfg.len(),
-            shards
-                .iter()
-                .map(|s| s.map_or("whole".to_owned(), |(k, n)| format!("{k}/{n}")))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
+        return Err(SweepError::Incomplete {
+            held: rows.len(),
+            total: cfg.len(),
+            shards,
+        });
     }
     sort_rows(&cfg, &mut rows);
     Ok((cfg, rows))

@@ -1,0 +1,330 @@
+//! The command line's definition: every subcommand, flag, default and help text, and
+//! nothing that runs.
+//!
+//! The binary lives in `src/bin/mazeswarm/` rather than beside the library in `src/`: its
+//! modules (this one, the value parsers in [`parse`](crate::parse), and one module per
+//! command body: `run`, `replay`, `maze`, `sweep`, `merge`, `report`, `bench`) are the
+//! program's, not the library's, and `src/` keeps only what `mazeswarm_sim` exports. As in
+//! ripgrep's `crates/core/flags/`, the definition stays apart from what runs it: `main`
+//! parses with [`Cli`] and hands each command's arguments to its module.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use mazeswarm_core::MethodKind;
+use mazeswarm_sim::sim::FieldType;
+
+use crate::parse;
+
+/// Multi-robot exploration of unknown mazes: the SETN 2024 cost-utility method (cu_new) and
+/// its six baselines, on the same no_std planner that runs on a robot.
+#[derive(Parser, Debug)]
+#[command(name = "mazeswarm", version, propagate_version = true)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum Command {
+    /// Explore one generated maze and print its metrics.
+    ///
+    /// While it runs, rounds and coverage are shown on stderr when stderr is a terminal.
+    /// Example: mazeswarm run --method nf --agents 6 --obstacle-prob 0.15 --render
+    Run(RunArgs),
+    /// Replay scenario files (docs/scenario-format.md); print one JSON line per file, in order.
+    ///
+    /// Each line has name, method, rounds, cost, stopped, coverage, efficiency, the other
+    /// metrics, trace and goals (goal-based methods); docs/metrics.md §3 lists every field. A
+    /// bad file is reported on stderr and the exit status is 2.
+    Replay(ReplayArgs),
+    /// Print a generated maze (one row per line), or a whole scenario with --agents.
+    Maze(MazeArgs),
+    /// The paper's experiment: every method on the same generated mazes, in parallel, with
+    /// statistics, Copeland ranking, plots and a report in --out.
+    ///
+    /// The defaults are the paper's protocol (docs/model.md §8): all seven methods, 15x15,
+    /// agents 1,2,4,6,8,10, p 0.85 and 0.15, 1000 runs each, view range 2, lambda 0.2
+    /// (cu_new) and 0.8 (cu_jgr). Example: mazeswarm sweep --runs 100 --out out/quick
+    Sweep(SweepArgs),
+    /// Join the outputs of `sweep --shard K/N` runs into the outputs of a single sweep.
+    Merge(MergeArgs),
+    /// Rebuild summary.csv, copeland.csv, the plots and report.md from a sweep's runs.csv.
+    Report(ReportArgs),
+    /// Measurements behind BENCHMARKS.md (Markdown on stdout).
+    #[command(subcommand, subcommand_required = true, arg_required_else_help = false)]
+    Bench(BenchCommand),
+}
+
+/// A named experiment: its methods, sizes, agents, densities, lambdas and runs.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Preset {
+    /// The paper's experiment (the defaults of the flags).
+    Paper,
+    /// cu_new with lambda 0, 0.1, 0.2, 0.3, 0.5, 0.8, 1 on 15, 31, 63 and 127, p 0.15, 0.5
+    /// and 0.85, 2, 4, 8 and 16 agents; 8000 runs per group on 15x15, 900 on 31x31, 450 on
+    /// 63x63, 220 on 127x127, enough for a 95% CI of the mean rounds narrower than 2% of the
+    /// mean (see docs/results/lambda-study).
+    LambdaStudy,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct MergeArgs {
+    /// The shards' output directories.
+    #[arg(required = true)]
+    pub(crate) dirs: Vec<PathBuf>,
+    /// Where to write the merged outputs.
+    #[arg(long, default_value = "out/sweep")]
+    pub(crate) out: PathBuf,
+    #[command(flatten)]
+    pub(crate) paper: PaperArg,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct ReportArgs {
+    /// A sweep's output directory (with runs.csv and sweep.json).
+    pub(crate) dir: PathBuf,
+    #[command(flatten)]
+    pub(crate) paper: PaperArg,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct ReplayArgs {
+    /// Scenario files.
+    #[arg(required = true)]
+    pub(crate) files: Vec<PathBuf>,
+    /// Show the known map round by round, as `run --render` does, on stderr (stdout carries
+    /// the JSON lines).
+    #[arg(long)]
+    pub(crate) render: bool,
+    #[command(flatten)]
+    pub(crate) gif: GifArgs,
+}
+
+#[derive(Args, Debug, Clone)]
+pub(crate) struct GifArgs {
+    /// Write an animated GIF of the run to FILE: the known map (light grey unknown, white
+    /// free, dark wall), each agent as a disc in its own colour and its goal as a square of
+    /// that colour, one frame per round after the initial one, titled with method, round and
+    /// coverage. `replay` takes exactly one scenario file with it.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) gif: Option<PathBuf>,
+    /// Side of a maze cell in the GIF, pixels (2..=64).
+    #[arg(long, default_value_t = 16, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u16).range(2..=64), requires = "gif")]
+    pub(crate) gif_cell: u16,
+    /// Delay between GIF frames, milliseconds (20..=60000); the last frame stays four times
+    /// as long.
+    #[arg(long, default_value_t = 200, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u16).range(20..=60000), requires = "gif")]
+    pub(crate) gif_delay: u16,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct SweepArgs {
+    /// A named experiment instead of --methods, --sizes, --agents, --obstacle-probs,
+    /// --lambdas, --jgr-lambda and --runs (which may then not be given); --seed, --out,
+    /// --shard, --threads, --timing, faults and --energy still apply.
+    #[arg(long, value_enum)]
+    pub(crate) preset: Option<Preset>,
+    /// Methods, comma-separated, in the order of every table (Copeland ties go to the first).
+    #[arg(long, value_delimiter = ',', value_parser = parse::method,
+          default_value = "cu_new,nf,cu_mnm,cu_jgr,cu_bso,flood_fill,hedac")]
+    pub(crate) methods: Vec<MethodKind>,
+    /// Maze sides, comma-separated (5..=255; generated as 2*floor(n/2)+1).
+    #[arg(long, value_delimiter = ',', default_value = "15", allow_negative_numbers = true, value_parser = parse::size)]
+    pub(crate) sizes: Vec<u16>,
+    /// Team sizes, comma-separated (1..=64).
+    #[arg(long, value_delimiter = ',', default_value = "1,2,4,6,8,10", allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
+    pub(crate) agents: Vec<u16>,
+    /// Obstacle probabilities, comma-separated, each in [0, 1].
+    #[arg(long, value_delimiter = ',', default_value = "0.85,0.15", allow_negative_numbers = true, value_parser = parse::prob)]
+    pub(crate) obstacle_probs: Vec<f64>,
+    /// Runs per (size, p, agents) group.
+    #[arg(long, default_value_t = 1000, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    pub(crate) runs: u32,
+    /// Lambdas of cu_new, comma-separated: several make a lambda sweep (rounds against lambda).
+    #[arg(long, value_delimiter = ',', default_value = "0.2", allow_negative_numbers = true, value_parser = parse::lambda)]
+    pub(crate) lambdas: Vec<f64>,
+    /// Lambda of cu_jgr.
+    #[arg(long, default_value_t = 0.8, allow_negative_numbers = true, value_parser = parse::lambda)]
+    pub(crate) jgr_lambda: f64,
+    /// View range R.
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true, value_parser = clap::value_parser!(u8).range(1..))]
+    pub(crate) view_range: u8,
+    /// Base seed: mazes and starts derive from it and the group, the same for every method.
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = parse::seed)]
+    pub(crate) seed: u64,
+    /// Output directory.
+    #[arg(long, default_value = "out/sweep")]
+    pub(crate) out: PathBuf,
+    /// Run only shard K of N (1-based): the runs i with i % N == K - 1. Join with `merge`.
+    #[arg(long, allow_negative_numbers = true, value_parser = parse::shard)]
+    pub(crate) shard: Option<(u32, u32)>,
+    /// Measure planning time (off: the timing columns are blank and outputs are
+    /// byte-identical for a seed, whatever the threads).
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    pub(crate) timing: String,
+    /// Worker threads (default: one per core).
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub(crate) threads: Option<u16>,
+    #[command(flatten)]
+    pub(crate) paper: PaperArg,
+    #[command(flatten)]
+    pub(crate) energy: EnergyArg,
+    /// Fault settings besides the fault-free one: agent 0 fails at each of these rounds.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
+    pub(crate) fail_rounds: Vec<u32>,
+    /// Fault settings: message loss probabilities (observations a round late).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = parse::prob)]
+    pub(crate) loss_probs: Vec<f64>,
+}
+
+#[derive(Args, Debug, Clone, Copy)]
+pub(crate) struct EnergyArg {
+    /// Energy prices in joules, KEY=J,...: move (one cell), turn90, turn180, idle (a round
+    /// standing still), tx and rx (a radio byte). Keys not given keep the default, a
+    /// TurtleBot3 Burger on 0.3 m cells (docs/metrics.md):
+    /// move=10.9,turn90=4.42,turn180=8.84,idle=6.14,tx=1.15e-7,rx=1.1e-7.
+    #[arg(long, value_name = "PRICES", default_value = "default")]
+    pub(crate) energy: mazeswarm_sim::energy::Prices,
+}
+
+#[derive(Args, Debug, Clone)]
+pub(crate) struct PaperArg {
+    /// The paper's table to compare with, in the form of data/reference/paper-15x15.csv
+    /// (default: that table, built into the program). A missing or malformed file is an error.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) paper: Option<PathBuf>,
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum BenchCommand {
+    /// Golden replay time against the published code's, and agent-steps per second of every
+    /// method on 15x15 mazes with 1 and 10 agents.
+    Speed {
+        /// Directory of golden scenarios (default: the repository's data/reference/golden).
+        #[arg(long, value_name = "DIR")]
+        goldens: Option<PathBuf>,
+        /// Replays of each golden file.
+        #[arg(long, default_value_t = 20, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
+        repeats: u32,
+        /// Generated mazes per (method, p, agents) cell.
+        #[arg(long, default_value_t = 200, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: u32,
+    },
+    /// Time per agent step of every method against the number of cells (large maps), as a
+    /// table on stdout and a log-log plot.
+    Scaling {
+        /// Maze sides (5..=255).
+        #[arg(long, value_delimiter = ',', default_value = "15,31,63,127,255", allow_negative_numbers = true, value_parser = parse::size)]
+        sizes: Vec<u16>,
+        /// Agents (1..=64).
+        #[arg(long, default_value_t = 16, allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
+        agents: u16,
+        /// Obstacle probability.
+        #[arg(long, default_value_t = 0.85, allow_negative_numbers = true, value_parser = parse::prob)]
+        obstacle_prob: f64,
+        /// Generated mazes per method and size.
+        #[arg(long, default_value_t = 2, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: u32,
+        /// Where to write the plot (PNG and SVG; the extension is added).
+        #[arg(long, default_value = "out/scaling")]
+        plot: PathBuf,
+    },
+    /// How often HEDAC with an f32 or 16.16 fixed-point field reproduces the f64 decisions,
+    /// on the hedac goldens and generated 15x15 mazes.
+    HedacField {
+        /// Directory of golden scenarios (default: the repository's data/reference/golden).
+        #[arg(long, value_name = "DIR")]
+        goldens: Option<PathBuf>,
+        /// Generated mazes per density.
+        #[arg(long, default_value_t = 200, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: u32,
+    },
+}
+
+#[derive(Args, Debug, Clone)]
+pub(crate) struct MazeOpts {
+    /// Side of the maze; generated mazes are 2*floor(size/2)+1 cells wide (5..=255).
+    #[arg(long, default_value_t = 15, allow_negative_numbers = true, value_parser = parse::size)]
+    pub(crate) size: u16,
+    /// Obstacle probability p in [0, 1]: 0.85 gives corridors, 0.15 an almost open room.
+    #[arg(long, default_value_t = 0.85, allow_negative_numbers = true, value_parser = parse::prob)]
+    pub(crate) obstacle_prob: f64,
+    /// Seed of the maze and the starts.
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = parse::seed)]
+    pub(crate) seed: u64,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct RunArgs {
+    /// Method: cu_new, nf, cu_mnm, cu_jgr, cu_bso, flood_fill or hedac.
+    #[arg(long, default_value = "cu_new", value_parser = parse::method)]
+    pub(crate) method: MethodKind,
+    #[command(flatten)]
+    pub(crate) maze: MazeOpts,
+    /// Number of agents (1..=64).
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
+    pub(crate) agents: u16,
+    /// View range R in cells (1..=255, at most the maze's side).
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true, value_parser = clap::value_parser!(u8).range(1..))]
+    pub(crate) view_range: u8,
+    #[command(flatten)]
+    pub(crate) params: ParamArgs,
+    /// Show the known map round by round (unknown '?' or '~', free '.', wall '#', agents
+    /// 0-9a-z, goals '*'); on stderr with --json, so that stdout stays one JSON line.
+    #[arg(long)]
+    pub(crate) render: bool,
+    /// Print the result as one JSON line instead of text.
+    #[arg(long)]
+    pub(crate) json: bool,
+    #[command(flatten)]
+    pub(crate) faults: FaultArgs,
+    #[command(flatten)]
+    pub(crate) energy: EnergyArg,
+    #[command(flatten)]
+    pub(crate) gif: GifArgs,
+}
+
+#[derive(Args, Debug, Clone, Copy)]
+pub(crate) struct FaultArgs {
+    /// A robot fails: AGENT@ROUND (0-based agent; it does not act from that round on and
+    /// stays as an obstacle).
+    #[arg(long, allow_negative_numbers = true, value_parser = parse::fail)]
+    pub(crate) fail: Option<(usize, u32)>,
+    /// Probability per robot and turn that its observations reach the team a round late.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse::prob)]
+    pub(crate) loss_prob: f64,
+}
+
+#[derive(Args, Debug, Clone, Copy)]
+pub(crate) struct ParamArgs {
+    /// Lambda of cu_new (default 0.2) and cu_jgr (default 0.8); >= 0.
+    #[arg(long, allow_negative_numbers = true, value_parser = parse::lambda)]
+    pub(crate) lambda: Option<f64>,
+    /// HEDAC's alpha (> 0).
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = parse::alpha)]
+    pub(crate) hedac_alpha: f64,
+    /// HEDAC's Jacobi sweeps per round (1..=100000).
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub(crate) hedac_iterations: u32,
+    /// HEDAC's field number type.
+    #[arg(long, value_enum, default_value_t = FieldType::F64)]
+    pub(crate) hedac_field: FieldType,
+    /// Seed of a method's own random source (cu_mnm's path ties).
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = parse::seed)]
+    pub(crate) method_seed: u64,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct MazeArgs {
+    #[command(flatten)]
+    pub(crate) maze: MazeOpts,
+    /// Print a whole scenario with this many agents placed on distinct free cells (1..=64).
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
+    pub(crate) agents: Option<u16>,
+    /// The scenario's method (with --agents).
+    #[arg(long, default_value = "cu_new", value_parser = parse::method)]
+    pub(crate) method: MethodKind,
+}

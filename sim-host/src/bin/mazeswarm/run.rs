@@ -1,0 +1,126 @@
+//! `mazeswarm run`: one generated maze explored, its metrics as text or one JSON line, the
+//! known map shown round by round (`--render`) or as a GIF (`--gif`).
+
+use std::process::ExitCode;
+
+use mazeswarm_core::methods::Params;
+use mazeswarm_sim::sim::{Faults, Maze, MethodSpec, Record, RoundView, simulate};
+
+use crate::cli::{ParamArgs, RunArgs};
+use crate::output;
+
+impl ParamArgs {
+    pub(crate) fn params(&self) -> Params {
+        Params {
+            lambda: self.lambda,
+            hedac_alpha: self.hedac_alpha,
+            hedac_iterations: self.hedac_iterations,
+            seed: self.method_seed,
+        }
+    }
+}
+
+/// `mazeswarm run`.
+pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+    let o = &a.maze;
+    let (maze, starts) = Maze::generate(o.size.into(), o.obstacle_prob, a.agents.into(), o.seed)?;
+    let side = maze.rows.max(maze.cols);
+    if usize::from(a.view_range) > side {
+        anyhow::bail!(
+            "--view-range {} is larger than the maze's side {side}",
+            a.view_range
+        );
+    }
+    let spec = MethodSpec {
+        kind: a.method,
+        params: a.params.params(),
+        field: a.params.hedac_field,
+        view_range: a.view_range,
+        round_limit: None,
+        faults: Faults {
+            fail: a.faults.fail,
+            loss: a.faults.loss_prob,
+        },
+    };
+    if let Some((agent, _)) = a.faults.fail {
+        if agent >= usize::from(a.agents) {
+            anyhow::bail!(
+                "--fail names agent {agent}, but there are {} agents (0..{})",
+                a.agents,
+                a.agents
+            );
+        }
+    }
+
+    if a.gif.gif.is_some() {
+        mazeswarm_sim::gif::image_size(maze.rows, maze.cols, a.gif.gif_cell)?;
+    }
+    let mut gif = a.gif.writer()?;
+    let mut text = a.render.then(|| output::text_frames(a.json));
+    // The text frames already show the run: no progress bar over them.
+    let bar = if a.render {
+        indicatif::ProgressBar::hidden()
+    } else {
+        output::run_progress()?
+    };
+    let mut hook = |v: &RoundView<'_>| {
+        if let Some(show) = text.as_mut() {
+            show(v.round, &v.picture());
+        }
+        if let Some(g) = gif.as_mut() {
+            g.frame(v);
+        }
+        if !bar.is_hidden() {
+            bar.set_position((v.coverage * 1000.0) as u64);
+            bar.set_message(format!(
+                "round {}, {:.1}% known",
+                v.round,
+                v.coverage * 100.0
+            ));
+        }
+    };
+    let record = Record {
+        trace: false,
+        on_round: Some(&mut hook),
+    };
+    let r = simulate(&maze, &starts, &spec, record);
+    bar.finish_and_clear();
+    let r = r?.priced(&a.energy.energy.model());
+    if let Some(g) = gif {
+        g.finish()?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string(&r)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "method {}  maze {}x{} p={} seed={}  agents {}  view range {}",
+        a.method, maze.rows, maze.cols, o.obstacle_prob, o.seed, a.agents, a.view_range
+    );
+    println!("stopped          {}", r.stopped);
+    println!("rounds           {}", r.rounds);
+    println!("cost             {}", r.cost);
+    println!("coverage         {:.4}", r.coverage);
+    println!("efficiency       {:.4}", r.efficiency);
+    println!("map quality      {:.4}", r.map_quality);
+    let act = &r.activity;
+    println!(
+        "energy           {:.1} J  ({} moves, {} + {} turns of 90/180 degrees, {} idle robot-rounds)",
+        r.energy_j, act.moves, act.turns_90, act.turns_180, act.idle_rounds
+    );
+    if r.unknown_left > 0 {
+        println!(
+            "unknown left     {} ({} unreachable)",
+            r.unknown_left, r.unreachable_left
+        );
+    }
+    if r.messages_delayed > 0 {
+        println!("messages delayed {}", r.messages_delayed);
+    }
+    println!("planning time    {:.6} s", r.planning_s);
+    println!(
+        "exploration time {:.6} s  (planning / agents x rounds)",
+        r.exploration_time_s
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,112 @@
+//! The round loop of one run on the host: faults injected, the lossy link, odometry, the
+//! trace and goals recorded, planning timed, the per-round hook called, and the metrics of
+//! the end as a [`RunResult`].
+
+use std::time::Instant;
+
+use mazeswarm_core::energy::{EnergyModel, Odometry};
+use mazeswarm_core::grid::Grid;
+use mazeswarm_core::{Cell, Config, Explorer, Method, Metrics, SetupError};
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use super::view::show;
+use super::{Faults, Record, RunResult, SimError};
+
+#[allow(clippy::too_many_arguments, reason = "the run's parts, passed once")]
+pub(super) fn drive<const C: usize, const A: usize, M: Method<C, A>>(
+    mut grid: Grid<C>,
+    starts: &[Cell],
+    method: M,
+    config: Config,
+    faults: &Faults,
+    seed: u64,
+    mut record: Record<'_>,
+) -> Result<RunResult, SimError> {
+    let mut ex: Box<Explorer<C, A, M>> = Box::new(Explorer::new(&grid, starts, method, config)?);
+    if let Some((agent, _)) = faults.fail {
+        if agent >= starts.len() {
+            return Err(SimError::Setup(SetupError::StartOutside { agent }));
+        }
+    }
+    let truth = grid.clone();
+    let mut grid = mazeswarm_core::faults::LossyLink::new(
+        &mut grid,
+        faults.loss,
+        Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x6c6f_7373_6c69_6e6b),
+    );
+    let dims = truth.dims();
+    let coords = |cs: &[Cell]| -> Vec<[usize; 2]> {
+        cs.iter().map(|&c| [dims.row(c), dims.col(c)]).collect()
+    };
+    let uses_goals = ex.kind().uses_goals();
+    let mut trace = record.trace.then(Vec::new);
+    let mut goals = (record.trace && uses_goals).then(Vec::new);
+    let mut planning = 0.0f64;
+    let mut hash = mazeswarm_core::metrics::TraceHash::new();
+    let t0 = Instant::now();
+    let Ok(()) = ex.begin(&mut grid);
+    planning += t0.elapsed().as_secs_f64();
+    if let Some(g) = goals.as_mut() {
+        g.push(coords(ex.team().goals()));
+    }
+    if let Some(cb) = record.on_round.as_mut() {
+        show(&mut **cb, &ex, &truth);
+    }
+    let mut odo = Odometry::<A>::new(starts.len());
+    let mut at_start: Vec<Cell> = ex.positions().to_vec();
+    let stop = loop {
+        if let Some((agent, round)) = faults.fail {
+            if !ex.in_round() && ex.rounds() + 1 >= round {
+                ex.fail_agent(agent);
+            }
+        }
+        let before = ex.rounds();
+        let t = Instant::now();
+        let Ok(done) = ex.step_round(&mut grid);
+        planning += t.elapsed().as_secs_f64();
+        if ex.rounds() > before {
+            odo.round(&dims, &at_start, ex.positions(), |a| ex.team().is_active(a));
+            at_start.clear();
+            at_start.extend_from_slice(ex.positions());
+            hash.push(&dims, ex.positions());
+            if let Some(t) = trace.as_mut() {
+                t.push(coords(ex.positions()));
+            }
+            if let Some(g) = goals.as_mut() {
+                g.push(coords(ex.team().goals()));
+            }
+            if let Some(cb) = record.on_round.as_mut() {
+                show(&mut **cb, &ex, &truth);
+            }
+        }
+        if let Some(r) = done {
+            break r;
+        }
+    };
+    let messages_delayed = grid.lost();
+    let m = Metrics::of(&ex, &truth);
+    let agents = starts.len();
+    Ok(RunResult {
+        method: ex.kind().name(),
+        rounds: m.rounds,
+        cost: m.cost,
+        stopped: stop,
+        coverage: m.coverage(),
+        efficiency: m.efficiency(),
+        published_efficiency: m.published_efficiency(),
+        map_quality: m.map_quality(),
+        published_map_quality: m.published_map_quality,
+        planning_s: planning,
+        exploration_time_s: mazeswarm_core::metrics::exploration_time(planning, agents, m.rounds),
+        unknown_left: ex.map().unknown_count(),
+        unreachable_left: ex.unreachable_unknown(),
+        messages_delayed,
+        cycles_broken: ex.cycles_broken(),
+        trace_checksum: format!("{:#018x}", hash.value()),
+        activity: odo.activity(),
+        energy_j: EnergyModel::default().joules(&odo.activity()),
+        trace,
+        goals,
+    })
+}
