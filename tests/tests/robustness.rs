@@ -110,24 +110,50 @@ fn a_failed_robot_is_an_obstacle_and_the_rest_explore() {
     }
 }
 
-/// cu_new does not reserve a failed robot's goal: with one unknown cell per working robot,
-/// the survivor may take the cell the failed one was heading for.
+/// cu_new does not reserve a failed robot's goal. Robot 0 waits in a niche and heads for the
+/// right half; robot 1 takes the left half. Robot 0 fails at once, and once robot 1 has
+/// explored the left half, the only cell left to choose is the one robot 0 was heading for:
+/// robot 1 must take it. Were a failed robot's goal still reserved, robot 1 would have nothing
+/// to choose and the run would end `stuck` with the right half unknown.
 #[test]
 fn cu_new_releases_a_failed_robots_goal() {
-    let mut g = grid("#########\n#.......#\n#########");
+    let mut g = grid("#############\n#...........#\n######.######\n#############");
     let d = g.dims();
-    let starts = [d.cell(1, 1).unwrap(), d.cell(1, 7).unwrap()];
+    let starts = [d.cell(2, 6).unwrap(), d.cell(1, 1).unwrap()];
+    let config = Config {
+        view_range: 1,
+        ..Config::default()
+    };
     let mut ex: Explorer<256, 2, CuNew> =
-        Explorer::new(&g, &starts, CuNew::default(), Config::default()).unwrap();
+        Explorer::new(&g, &starts, CuNew::default(), config).unwrap();
     let Ok(()) = ex.begin(&mut g);
-    ex.fail_agent(1);
-    assert_eq!(
+    let heading = ex.team().goals()[0];
+    assert!(
+        ex.map().is_unknown(heading),
+        "robot 0 heads for an unknown cell"
+    );
+    assert_ne!(
         ex.team().goals()[1],
-        starts[1],
+        heading,
+        "robot 1 heads elsewhere first"
+    );
+    assert!(ex.fail_agent(0));
+    assert_eq!(
+        ex.team().goals()[0],
+        starts[0],
         "a failed robot's goal is its own cell"
     );
-    let Ok(r) = ex.run(&mut g);
+    let mut took_it = false;
+    let r = loop {
+        let Ok(done) = ex.step_round(&mut g);
+        took_it |= ex.team().goals()[1] == heading;
+        if let Some(r) = done {
+            break r;
+        }
+    };
+    assert!(took_it, "robot 1 never chose the failed robot's goal");
     assert_eq!(r, StopReason::Explored);
+    assert_eq!(ex.positions()[0], starts[0], "the failed robot moved");
 }
 
 /// With a lossy link the team still explores everything, never moves into a cell it does not

@@ -133,7 +133,7 @@ fn shards_merge_into_the_single_run_outputs() {
     }
     // A missing shard or a shard given twice is an error naming the problem.
     let e = sweep::merge(&dirs[..2]).unwrap_err();
-    assert!(e.contains("runs of the"), "{e}");
+    assert!(e.to_string().contains("runs of the"), "{e}");
     let e = sweep::merge(&[
         dirs[0].clone(),
         dirs[0].clone(),
@@ -141,7 +141,7 @@ fn shards_merge_into_the_single_run_outputs() {
         dirs[2].clone(),
     ])
     .unwrap_err();
-    assert!(e.contains("more than one shard"), "{e}");
+    assert!(e.to_string().contains("more than one shard"), "{e}");
 }
 
 #[test]
