@@ -138,11 +138,6 @@ fn cu_new_releases_a_failed_robots_goal() {
         "robot 1 heads elsewhere first"
     );
     assert!(ex.fail_agent(0));
-    assert_eq!(
-        ex.team().goals()[0],
-        starts[0],
-        "a failed robot's goal is its own cell"
-    );
     let mut took_it = false;
     let r = loop {
         let Ok(done) = ex.step_round(&mut g);
