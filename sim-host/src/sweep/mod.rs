@@ -4,15 +4,23 @@
 //! derived from the seed and the group alone, so methods are compared on identical scenarios
 //! and results do not depend on the number of threads. `--shard K/N` runs the runs with
 //! `i % N == K - 1`; `merge` joins shards into the outputs a single run writes.
+//!
+//! - this module: the settings, groups, seeds, rows and the parallel run;
+//! - [`files`]: `runs.csv` and `sweep.json` written and read, and `merge`;
+//! - [`error`]: what can go wrong in all of it.
 
-use std::path::{Path, PathBuf};
+pub mod error;
+pub mod files;
 
 use mazeswarm_core::methods::Params;
-use mazeswarm_core::{MethodKind, SetupError, StopReason};
+use mazeswarm_core::{MethodKind, StopReason};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::sim::{Faults, FieldType, Maze, MethodSpec, Record, SimError, StopReasonDef, simulate};
+use crate::sim::{Faults, FieldType, Maze, MethodSpec, Record, StopReasonDef, simulate};
+
+pub use error::SweepError;
+pub use files::{csv_bytes, merge, read_config, read_runs, runs_csv, write_atomic};
 
 /// A method with its lambda: one line of every table and plot.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -320,153 +328,6 @@ impl RunRow {
     }
 }
 
-/// What went wrong in a sweep, or in writing or reading its outputs.
-#[derive(Debug)]
-pub enum SweepError {
-    /// A group's maze could not be generated.
-    Maze {
-        /// The group.
-        group: Group,
-        /// Why.
-        source: SetupError,
-    },
-    /// An exploration could not be made.
-    Sim(SimError),
-    /// A file or directory could not be read or written.
-    Io {
-        /// Which.
-        path: PathBuf,
-        /// Why.
-        source: std::io::Error,
-    },
-    /// A CSV file could not be read or written.
-    Csv {
-        /// Which file (`None`: in memory).
-        path: Option<PathBuf>,
-        /// The line of a bad row (the header is line 1).
-        line: Option<usize>,
-        /// Why.
-        source: csv::Error,
-    },
-    /// A JSON file could not be read or written.
-    Json {
-        /// Which.
-        path: PathBuf,
-        /// Why.
-        source: serde_json::Error,
-    },
-    /// A figure could not be drawn.
-    Plot {
-        /// The figure's path without extension.
-        path: PathBuf,
-        /// What the plotting library said.
-        message: String,
-    },
-    /// `merge`: a shard's settings differ from the first's.
-    SettingsDiffer {
-        /// The shard.
-        dir: PathBuf,
-        /// The first shard.
-        first: PathBuf,
-    },
-    /// `merge`: no directories.
-    NothingToMerge,
-    /// `merge`: a run is in several shards.
-    InSeveralShards {
-        /// The run.
-        run: u32,
-        /// Its method.
-        method: String,
-        /// Its group.
-        group: Group,
-    },
-    /// `merge`: the shards do not add up to the sweep.
-    Incomplete {
-        /// Runs the shards hold.
-        held: usize,
-        /// Runs the sweep has.
-        total: usize,
-        /// The shards given.
-        shards: Vec<Option<(u32, u32)>>,
-    },
-}
-
-impl SweepError {
-    /// An I/O error on `path`.
-    pub fn io(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
-        move |source| SweepError::Io {
-            path: path.to_path_buf(),
-            source,
-        }
-    }
-
-    /// A plotting error on the figure `path`.
-    pub fn plot(path: &Path) -> impl FnOnce(String) -> SweepError + '_ {
-        move |message| SweepError::Plot {
-            path: path.to_path_buf(),
-            message,
-        }
-    }
-}
-
-impl std::fmt::Display for SweepError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SweepError::Maze { group: g, source } => {
-                write!(f, "size {} p {} agents {}: {source}", g.size, g.p, g.agents)
-            }
-            SweepError::Sim(e) => e.fmt(f),
-            SweepError::Io { path, source } => write!(f, "{}: {source}", path.display()),
-            SweepError::Csv { path, line, source } => {
-                if let Some(p) = path {
-                    write!(f, "{}: ", p.display())?;
-                }
-                if let Some(l) = line {
-                    write!(f, "row {l}: ")?;
-                }
-                source.fmt(f)
-            }
-            SweepError::Json { path, source } => write!(f, "{}: {source}", path.display()),
-            SweepError::Plot { path, message } => write!(f, "{}: {message}", path.display()),
-            SweepError::SettingsDiffer { dir, first } => write!(
-                f,
-                "{}: its sweep settings differ from {}'s",
-                dir.display(),
-                first.display()
-            ),
-            SweepError::NothingToMerge => f.write_str("no directories to merge"),
-            SweepError::InSeveralShards { run, method, group } => write!(
-                f,
-                "run {run} of {method} (size {}, p {}, {} agents) is in more than one shard",
-                group.size, group.p, group.agents
-            ),
-            SweepError::Incomplete {
-                held,
-                total,
-                shards,
-            } => write!(
-                f,
-                "the shards hold {held} runs of the {total} the sweep has (shards given: {})",
-                shards
-                    .iter()
-                    .map(|s| s.map_or("whole".to_owned(), |(k, n)| format!("{k}/{n}")))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        }
-    }
-}
-
-/// The message names the cause (`path: what went wrong`), so there is no separate source:
-/// an error chain printed with its sources would say it twice.
-impl std::error::Error for SweepError {}
-
-impl From<SimError> for SweepError {
-    fn from(e: SimError) -> Self {
-        SweepError::Sim(e)
-    }
-}
-
 /// Runs the sweep; `progress` is called after every exploration.
 pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow>, SweepError> {
     let groups = cfg.groups();
@@ -575,109 +436,6 @@ pub fn sort_rows(cfg: &SweepConfig, rows: &mut [RunRow]) {
         (g, f, v, r.run)
     };
     rows.sort_by_key(key);
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename, so a
-/// partial file never replaces a good one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp-{}",
-        path.extension().and_then(|e| e.to_str()).unwrap_or(""),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
-}
-
-/// `rows` as CSV bytes, a header first (`runs.csv`, `summary.csv`, `copeland.csv`).
-pub fn csv_bytes<T: Serialize>(rows: &[T]) -> Result<Vec<u8>, SweepError> {
-    let csv = |source| SweepError::Csv {
-        path: None,
-        line: None,
-        source,
-    };
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r).map_err(csv)?;
-    }
-    w.into_inner()
-        .map_err(|e| csv(csv::Error::from(e.into_error())))
-}
-
-/// `runs.csv` as bytes.
-pub fn runs_csv(rows: &[RunRow]) -> Result<Vec<u8>, SweepError> {
-    csv_bytes(rows)
-}
-
-/// Reads a `runs.csv`.
-pub fn read_runs(path: &Path) -> Result<Vec<RunRow>, SweepError> {
-    let csv = |line, source| SweepError::Csv {
-        path: Some(path.to_path_buf()),
-        line,
-        source,
-    };
-    let mut rd = csv::Reader::from_path(path).map_err(|e| csv(None, e))?;
-    rd.deserialize()
-        .enumerate()
-        .map(|(i, r)| r.map_err(|e| csv(Some(i + 2), e)))
-        .collect()
-}
-
-/// Reads `sweep.json` from a sweep's output directory.
-pub fn read_config(dir: &Path) -> Result<SweepConfig, SweepError> {
-    let p = dir.join("sweep.json");
-    let text = std::fs::read_to_string(&p).map_err(SweepError::io(&p))?;
-    serde_json::from_str(&text).map_err(|source| SweepError::Json { path: p, source })
-}
-
-/// Joins the shards in `dirs`: the same configuration apart from the shard, disjoint runs,
-/// together complete. Returns the merged configuration and rows in canonical order.
-pub fn merge(dirs: &[PathBuf]) -> Result<(SweepConfig, Vec<RunRow>), SweepError> {
-    let mut cfg: Option<SweepConfig> = None;
-    let mut rows = Vec::new();
-    let mut shards = Vec::new();
-    for d in dirs {
-        let c = read_config(d)?;
-        let unsharded = SweepConfig {
-            shard: None,
-            ..c.clone()
-        };
-        match &cfg {
-            None => cfg = Some(unsharded),
-            Some(first) if *first != unsharded => {
-                return Err(SweepError::SettingsDiffer {
-                    dir: d.clone(),
-                    first: dirs[0].clone(),
-                });
-            }
-            Some(_) => {}
-        }
-        shards.push(c.shard);
-        rows.extend(read_runs(&d.join("runs.csv"))?);
-    }
-    let cfg = cfg.ok_or(SweepError::NothingToMerge)?;
-    let mut seen = std::collections::HashSet::new();
-    for r in &rows {
-        let key = (r.key(), r.fault.label());
-        if !seen.insert(key) {
-            return Err(SweepError::InSeveralShards {
-                run: r.run,
-                method: r.method.clone(),
-                group: r.group(),
-            });
-        }
-    }
-    if rows.len() != cfg.len() {
-        return Err(SweepError::Incomplete {
-            held: rows.len(),
-            total: cfg.len(),
-            shards,
-        });
-    }
-    sort_rows(&cfg, &mut rows);
-    Ok((cfg, rows))
 }
 
 #[cfg(test)]
