@@ -33,6 +33,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod bound;
 pub mod energy;
 pub mod error;
 pub mod explorer;

@@ -490,6 +490,7 @@ fn simulate_in<const C: usize, const A: usize>(
         (MethodKind::CuJgr, _) => go!(CuJgr::new(lambda)),
         (MethodKind::CuBso, _) => go!(CuBso::<C, A>::new()),
         (MethodKind::FloodFill, _) => go!(FloodFill),
+        (MethodKind::CuZone, _) => go!(mazeswarm_core::methods::CuZone::<C, A>::with_lambda(lambda)),
         (MethodKind::Hedac, FieldType::F64) => {
             go!(Hedac::<f64, C>::new(p.hedac_alpha, p.hedac_iterations))
         }

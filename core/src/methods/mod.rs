@@ -17,6 +17,7 @@ pub mod cu_bso;
 pub mod cu_jgr;
 pub mod cu_mnm;
 pub mod cu_new;
+pub mod cu_zone;
 pub mod flood_fill;
 pub mod hedac;
 pub mod nf;
@@ -25,6 +26,7 @@ pub use cu_bso::CuBso;
 pub use cu_jgr::CuJgr;
 pub use cu_mnm::CuMnm;
 pub use cu_new::CuNew;
+pub use cu_zone::{CuZone, ZoneParams};
 pub use flood_fill::FloodFill;
 pub use hedac::{FieldNum, Hedac};
 pub use nf::Nf;
@@ -99,6 +101,8 @@ pub enum MethodKind {
     FloodFill,
     /// HEDAC (Crnkovic, Ivic, Zovko 2023).
     Hedac,
+    /// Beyond the paper: cu_new with zones (docs/methods-beyond.md).
+    CuZone,
 }
 
 impl MethodKind {
@@ -113,6 +117,21 @@ impl MethodKind {
         MethodKind::Hedac,
     ];
 
+    /// The methods beyond the paper's seven.
+    pub const BEYOND: [MethodKind; 1] = [MethodKind::CuZone];
+
+    /// Every method: the paper's seven, then those beyond it.
+    pub const EVERY: [MethodKind; 8] = [
+        MethodKind::CuNew,
+        MethodKind::Nf,
+        MethodKind::CuMnm,
+        MethodKind::CuJgr,
+        MethodKind::CuBso,
+        MethodKind::FloodFill,
+        MethodKind::Hedac,
+        MethodKind::CuZone,
+    ];
+
     /// The method's name as scenario files and the CLI write it.
     pub const fn name(self) -> &'static str {
         match self {
@@ -123,6 +142,7 @@ impl MethodKind {
             MethodKind::CuBso => "cu_bso",
             MethodKind::FloodFill => "flood_fill",
             MethodKind::Hedac => "hedac",
+            MethodKind::CuZone => "cu_zone",
         }
     }
 
@@ -136,6 +156,7 @@ impl MethodKind {
         match self {
             MethodKind::CuNew => Some(cu_new::DEFAULT_LAMBDA),
             MethodKind::CuJgr => Some(cu_jgr::DEFAULT_LAMBDA),
+            MethodKind::CuZone => Some(cu_zone::DEFAULT_LAMBDA),
             _ => None,
         }
     }
@@ -147,13 +168,13 @@ impl fmt::Display for MethodKind {
     }
 }
 
-/// A method name that is not one of [`MethodKind::ALL`].
+/// A method name that is not one of [`MethodKind::EVERY`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct UnknownMethod;
 
 impl fmt::Display for UnknownMethod {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("unknown method (expected one of cu_new, nf, cu_mnm, cu_jgr, cu_bso, flood_fill, hedac)")
+        f.write_str("unknown method (expected one of cu_new, nf, cu_mnm, cu_jgr, cu_bso, flood_fill, hedac, cu_zone)")
     }
 }
 
@@ -161,7 +182,7 @@ impl FromStr for MethodKind {
     type Err = UnknownMethod;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        MethodKind::ALL
+        MethodKind::EVERY
             .into_iter()
             .find(|m| m.name() == s)
             .ok_or(UnknownMethod)
@@ -243,7 +264,7 @@ impl Params {
     }
 }
 
-/// Any of the seven methods, chosen at run time (HEDAC with an `f64` field).
+/// Any of the methods, chosen at run time (HEDAC with an `f64` field).
 #[derive(Clone, Debug)]
 #[allow(
     clippy::large_enum_variant,
@@ -264,6 +285,8 @@ pub enum AnyMethod<const CELLS: usize, const AGENTS: usize, R> {
     FloodFill(FloodFill),
     /// hedac
     Hedac(Hedac<f64, CELLS>),
+    /// cu_zone
+    CuZone(CuZone<CELLS, AGENTS>),
 }
 
 impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> AnyMethod<CELLS, AGENTS, R> {
@@ -281,6 +304,7 @@ impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> AnyMethod<CELLS
             MethodKind::Hedac => {
                 AnyMethod::Hedac(Hedac::new(params.hedac_alpha, params.hedac_iterations))
             }
+            MethodKind::CuZone => AnyMethod::CuZone(CuZone::with_lambda(lambda)),
         })
     }
 }
@@ -295,6 +319,7 @@ macro_rules! dispatch {
             AnyMethod::CuBso($m) => $e,
             AnyMethod::FloodFill($m) => $e,
             AnyMethod::Hedac($m) => $e,
+            AnyMethod::CuZone($m) => $e,
         }
     };
 }

@@ -1,0 +1,104 @@
+//! The lower bound (core's `bound`, docs/lower-bound.md) is never beaten: on thousands of
+//! generated mazes, no completed run of any method uses fewer rounds or fewer moves.
+
+use mazeswarm_core::bound::{BoundError, BoundScratch, lower_bound};
+use mazeswarm_core::grid::{Cell, Grid};
+use mazeswarm_core::methods::{AnyMethod, Params};
+use mazeswarm_core::{Config, Explorer, MethodKind, StopReason, maze};
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
+
+const C: usize = 1024;
+const A: usize = 16;
+
+/// Maze `i` of the loop: sides 5 to 19, the paper's two densities and random ones, 1 to 8
+/// agents, view range 1 to 3.
+fn case(i: u64) -> (Grid<C>, heapless::Vec<Cell, A>, u8) {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(0xb0_u64 << 32 | i);
+    let size = 5 + 2 * (i % 8) as usize;
+    let p = match i % 3 {
+        0 => 0.85,
+        1 => 0.15,
+        _ => mazeswarm_core::unit_f64(&mut rng),
+    };
+    let g: Grid<C> = maze::generate(size, size, p, &mut rng).unwrap();
+    let agents = (1 + (i / 8) % 8) as usize;
+    let mut starts = heapless::Vec::new();
+    maze::place_agents(&g, agents.min(g.free_count()), &mut rng, &mut starts).unwrap();
+    let range = [2, 2, 1, 3][(i / 64 % 4) as usize];
+    (g, starts, range)
+}
+
+#[test]
+fn no_run_of_any_method_beats_the_lower_bound() {
+    let mazes = 2000u64;
+    let checked: Vec<(usize, usize)> = (0..mazes)
+        .into_par_iter()
+        .map(|i| {
+            let (g, starts, range) = case(i);
+            let mut scratch = Box::new(BoundScratch::<C>::new());
+            let bound = lower_bound(&g, &starts, range, 256, &mut scratch);
+            let mut explored = 0;
+            let mut tight = 0;
+            for kind in MethodKind::EVERY {
+                // HEDAC's field is the slow part: every fourth maze keeps the test quick.
+                if kind == MethodKind::Hedac && i % 4 != 0 {
+                    continue;
+                }
+                let m = AnyMethod::new(kind, &Params::default(), Xoshiro256PlusPlus::seed_from_u64(i))
+                    .unwrap();
+                let cfg = Config { view_range: range, ..Config::default() };
+                let mut ex: Box<Explorer<C, A, _>> =
+                    Box::new(Explorer::new(&g, &starts, m, cfg).unwrap());
+                let mut world = g.clone();
+                let stop = ex.run(&mut world).unwrap();
+                if stop != StopReason::Explored {
+                    continue;
+                }
+                explored += 1;
+                let b = match bound {
+                    Ok(b) => b,
+                    Err(e) => panic!("maze {i}: {kind} explored it but the bound says {e}"),
+                };
+                assert!(
+                    ex.rounds() >= b.rounds && ex.cost() >= b.cost,
+                    "maze {i} ({}x{}, {} agents, R {range}): {kind} took {} rounds and {} moves, \
+                     below the bound {b:?}\n{g}",
+                    g.dims().rows(),
+                    g.dims().cols(),
+                    starts.len(),
+                    ex.rounds(),
+                    ex.cost(),
+                );
+                if ex.rounds() == b.rounds {
+                    tight += 1;
+                }
+            }
+            (explored, tight)
+        })
+        .collect();
+    let explored: usize = checked.iter().map(|c| c.0).sum();
+    let tight: usize = checked.iter().map(|c| c.1).sum();
+    // Nearly every run completes, and the bound is reached by some: it is not vacuous.
+    assert!(explored as u64 > mazes * 6, "only {explored} runs explored their maze");
+    assert!(tight > 0, "no run met the bound");
+}
+
+#[test]
+fn an_unexplorable_maze_has_no_bound_and_no_complete_run() {
+    // A wall cell inside solid rock is never seen.
+    let g: Grid<C> =
+        Grid::from_ascii("#######\n#...###\n#.#####\n#######\n#######\n#######\n#######").unwrap();
+    let s = [g.dims().cell(1, 1).unwrap()];
+    let mut scratch = Box::new(BoundScratch::<C>::new());
+    assert!(matches!(
+        lower_bound(&g, &s, 2, 64, &mut scratch),
+        Err(BoundError::Unexplorable { .. })
+    ));
+    let m = AnyMethod::new(MethodKind::CuNew, &Params::default(), Xoshiro256PlusPlus::seed_from_u64(0))
+        .unwrap();
+    let mut ex: Explorer<C, A, _> = Explorer::new(&g, &s, m, Config::default()).unwrap();
+    let mut world = g.clone();
+    assert_ne!(ex.run(&mut world).unwrap(), StopReason::Explored);
+}
