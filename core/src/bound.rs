@@ -364,7 +364,11 @@ pub fn lower_bound<const CELLS: usize>(
             }
         }
     }
-    let pigeonhole = if s.terminals.len() > agents { pigeon } else { 0 };
+    let pigeonhole = if s.terminals.len() > agents {
+        pigeon
+    } else {
+        0
+    };
 
     // Adding a terminal can lower the tree (a cell seen from far apart joins others like a
     // Steiner point), so the tree is taken over prefixes of the insertion order, A + 1 cells
@@ -442,7 +446,12 @@ mod tests {
         let b0 = lower_bound(&g, &[cell(&g, 1, 1)], 2, 0, &mut s).unwrap();
         assert_eq!((b0.rounds, b0.cost, b0.terminals), (7, 7, 0));
         // One agent per tooth top: each sees its tooth's bottom and walls within 2 moves.
-        let starts = [cell(&g, 1, 1), cell(&g, 1, 3), cell(&g, 1, 5), cell(&g, 1, 7)];
+        let starts = [
+            cell(&g, 1, 1),
+            cell(&g, 1, 3),
+            cell(&g, 1, 5),
+            cell(&g, 1, 7),
+        ];
         let b = lower_bound(&g, &starts, 2, 64, &mut s).unwrap();
         assert_eq!(b.sight, 2, "{b:?}");
         assert!(b.rounds >= 2 && b.rounds <= 2, "{b:?}");
@@ -475,7 +484,8 @@ mod tests {
             Err(BoundError::OpenBorder)
         );
         // A wall block in the middle of solid rock is never seen.
-        let hidden: Grid<64> = Grid::from_ascii("#######\n#.#####\n#######\n#######\n#######\n#######").unwrap();
+        let hidden: Grid<64> =
+            Grid::from_ascii("#######\n#.#####\n#######\n#######\n#######\n#######").unwrap();
         assert_eq!(
             lower_bound(&hidden, &[cell(&hidden, 1, 1)], 1, 8, &mut s),
             Err(BoundError::Unexplorable { row: 1, col: 3 })

@@ -250,6 +250,9 @@ mod tests {
             radio_tx_bytes: 0,
             radio_rx_bytes: 0,
             energy_j: 0.0,
+            rounds_lower_bound: None,
+            cost_lower_bound: None,
+            gap: None,
         }
     }
 

@@ -4,6 +4,8 @@
 //! given mazes, and (in the `mazeswarm` binary) the command line.
 
 pub mod bench;
+pub mod beyond;
+pub mod bound;
 pub mod energy;
 pub mod gif;
 pub mod lambda;

@@ -648,7 +648,9 @@ fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
     };
     let r = simulate(&maze, &starts, &spec, record);
     bar.finish_and_clear();
-    let r = r?.priced(&a.energy.energy.model());
+    let r = r?
+        .priced(&a.energy.energy.model())
+        .bounded(mazeswarm_sim::bound::of(&maze, &starts, spec.view_range));
     if let Some(g) = gif {
         g.finish().map_err(anyhow::Error::msg)?;
     }
@@ -671,6 +673,10 @@ fn cmd_run(a: RunArgs) -> anyhow::Result<()> {
         "energy           {:.1} J  ({} moves, {} + {} turns of 90/180 degrees, {} idle robot-rounds)",
         r.energy_j, act.moves, act.turns_90, act.turns_180, act.idle_rounds
     );
+    if let (Some(lb), Some(clb)) = (r.rounds_lower_bound, r.cost_lower_bound) {
+        let gap = r.gap.map_or("-".to_owned(), |g| format!("{g:.3}"));
+        println!("lower bound      {lb} rounds, {clb} moves  (gap {gap})");
+    }
     if r.unknown_left > 0 {
         println!(
             "unknown left     {} ({} unreachable)",

@@ -101,6 +101,9 @@ pub fn report(dir: &Path, cfg: &SweepConfig, rows: &[RunRow], ctx: &Context) -> 
     if let Some(section) = crate::lambda::section(&plots, cfg, rows)? {
         md.push_str(&section);
     }
+    if let Some(section) = crate::beyond::section(&plots, cfg, rows, &summary)? {
+        md.push_str(&section);
+    }
     let p = dir.join("report.md");
     write_atomic(&p, md.as_bytes()).map_err(io(&p))
 }

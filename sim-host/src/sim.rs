@@ -347,6 +347,13 @@ pub struct RunResult {
     /// The energy of `activity` under the default model (`EnergyModel::TURTLEBOT3_BURGER`;
     /// [`RunResult::priced`] re-prices it), joules.
     pub energy_j: f64,
+    /// Fewest rounds any team could need on this maze from these starts (docs/lower-bound.md);
+    /// `null` if not computed or the maze cannot be explored completely.
+    pub rounds_lower_bound: Option<u32>,
+    /// Fewest moves any team could need.
+    pub cost_lower_bound: Option<u64>,
+    /// `rounds / rounds_lower_bound` of a run that explored its maze.
+    pub gap: Option<f64>,
     /// `trace[r]` = positions after round `r + 1`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trace: Option<Vec<Vec<[usize; 2]>>>,
@@ -368,6 +375,14 @@ struct ActivityDef {
 }
 
 impl RunResult {
+    /// The result with the lower bound of its maze and starts and its gap to it.
+    pub fn bounded(mut self, bound: Option<crate::bound::Bound>) -> Self {
+        self.rounds_lower_bound = bound.map(|b| b.rounds);
+        self.cost_lower_bound = bound.map(|b| b.cost);
+        self.gap = crate::bound::Bound::gap(bound, self.rounds, self.stopped == "explored");
+        self
+    }
+
     /// The result with its energy priced by `model`.
     pub fn priced(mut self, model: &EnergyModel) -> Self {
         self.energy_j = model.joules(&self.activity);
@@ -490,7 +505,9 @@ fn simulate_in<const C: usize, const A: usize>(
         (MethodKind::CuJgr, _) => go!(CuJgr::new(lambda)),
         (MethodKind::CuBso, _) => go!(CuBso::<C, A>::new()),
         (MethodKind::FloodFill, _) => go!(FloodFill),
-        (MethodKind::CuZone, _) => go!(mazeswarm_core::methods::CuZone::<C, A>::with_lambda(lambda)),
+        (MethodKind::CuZone, _) => {
+            go!(mazeswarm_core::methods::CuZone::<C, A>::with_lambda(lambda))
+        }
         (MethodKind::Hedac, FieldType::F64) => {
             go!(Hedac::<f64, C>::new(p.hedac_alpha, p.hedac_iterations))
         }
@@ -596,6 +613,9 @@ fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         trace_checksum: format!("{:#018x}", hash.value()),
         activity: odo.activity(),
         energy_j: EnergyModel::default().joules(&odo.activity()),
+        rounds_lower_bound: None,
+        cost_lower_bound: None,
+        gap: None,
         trace,
         goals,
     })
@@ -672,6 +692,7 @@ pub fn replay_with<'a>(
             on_round,
         },
     )
+    .map(|r| r.bounded(crate::bound::of(&maze, &s.starts, s.view_range)))
 }
 
 /// Reads and replays one scenario file: the JSON line `mazeswarm replay` prints for it, with

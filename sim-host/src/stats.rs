@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::sweep::{Group, RunRow, SweepConfig, Variant};
 
 /// The metrics summarised, with whether larger is better.
-pub const METRICS: [(&str, bool); 8] = [
+pub const METRICS: [(&str, bool); 10] = [
     ("rounds", false),
     ("cost", false),
     ("efficiency", true),
@@ -17,6 +17,8 @@ pub const METRICS: [(&str, bool); 8] = [
     ("planning_s", false),
     ("map_quality", true),
     ("coverage", true),
+    ("rounds_lower_bound", false),
+    ("gap", false),
 ];
 
 /// The metrics Copeland ranks.
@@ -40,6 +42,8 @@ pub fn value(r: &RunRow, metric: &str) -> Option<f64> {
         "map_quality" => Some(r.map_quality),
         "coverage" => Some(r.coverage),
         "explored" => Some(f64::from(u8::from(r.stopped == "explored"))),
+        "rounds_lower_bound" => r.rounds_lower_bound.map(f64::from),
+        "gap" => r.gap.filter(|g| g.is_finite()),
         _ => None,
     }
 }

@@ -287,6 +287,15 @@ pub struct RunRow {
     /// Energy under the sweep's prices, joules.
     #[serde(default)]
     pub energy_j: f64,
+    /// Fewest rounds any team could need on the run's maze and starts (docs/lower-bound.md).
+    #[serde(default)]
+    pub rounds_lower_bound: Option<u32>,
+    /// Fewest moves any team could need.
+    #[serde(default)]
+    pub cost_lower_bound: Option<u64>,
+    /// `rounds / rounds_lower_bound` of a run that explored its maze.
+    #[serde(default)]
+    pub gap: Option<f64>,
 }
 
 /// One run's scenario: its group, run index, seed, maze and starts.
@@ -331,6 +340,11 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                 .map_err(|e| format!("size {} p {} agents {}: {e}", g.size, g.p, g.agents))
         })
         .collect::<Result<_, _>>()?;
+    // The lower bound of each scenario, once for all its methods.
+    let bounds: Vec<Option<crate::bound::Bound>> = scenarios
+        .par_iter()
+        .map(|(_, _, _, m, st)| crate::bound::of(m, st, cfg.view_range))
+        .collect();
     let conditions = cfg.conditions();
     let energy = cfg.energy.model();
     let n_vars = cfg.variants.len();
@@ -357,7 +371,8 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
             };
             let res = simulate(maze, starts, &spec, Record::default())
                 .map_err(|e| e.to_string())?
-                .priced(&energy);
+                .priced(&energy)
+                .bounded(bounds[i]);
             progress();
             Ok((
                 i,
@@ -386,6 +401,9 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                     radio_tx_bytes: res.activity.radio_tx_bytes,
                     radio_rx_bytes: res.activity.radio_rx_bytes,
                     energy_j: res.energy_j,
+                    rounds_lower_bound: res.rounds_lower_bound,
+                    cost_lower_bound: res.cost_lower_bound,
+                    gap: res.gap,
                 },
             ))
         })

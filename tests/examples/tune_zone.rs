@@ -12,14 +12,22 @@ use mazeswarm_sim::sim::Maze;
 use mazeswarm_sim::sweep::{Group, maze_seed};
 use rayon::prelude::*;
 
-fn run<const C: usize, const A: usize, M: Method<C, A>>(g: &Grid<C>, s: &[Cell], m: M) -> (u32, u64) {
+fn run<const C: usize, const A: usize, M: Method<C, A>>(
+    g: &Grid<C>,
+    s: &[Cell],
+    m: M,
+) -> (u32, u64) {
     let mut world = g.clone();
     let mut ex = Box::new(Explorer::<C, A, M>::new(g, s, m, Config::default()).unwrap());
     ex.run(&mut world).unwrap();
     (ex.rounds(), ex.cost())
 }
 
-fn one<const C: usize>(maze: &Maze, starts: &[(usize, usize)], sets: &[ZoneParams]) -> Vec<(u32, u64)> {
+fn one<const C: usize>(
+    maze: &Maze,
+    starts: &[(usize, usize)],
+    sets: &[ZoneParams],
+) -> Vec<(u32, u64)> {
     let rows: Vec<String> = maze.to_rows();
     let g: Grid<C> = Grid::from_rows(rows.iter().map(|s| s.as_str())).unwrap();
     let d = g.dims();
@@ -40,20 +48,38 @@ fn main() {
         .split(',')
         .map(|t| {
             let v: Vec<f64> = t.split(':').map(|x| x.parse().unwrap()).collect();
-            ZoneParams { territory: v[0], spread: v[1], radius: v[2] as u16, lambda: v.get(3).copied().unwrap_or(0.2), gain: v.get(4).copied().unwrap_or(0.0), team_gain: v.get(5).copied().unwrap_or(0.0), others_only: v.get(6).is_some_and(|&x| x > 0.0) }
+            ZoneParams {
+                territory: v[0],
+                spread: v[1],
+                radius: v[2] as u16,
+                lambda: v.get(3).copied().unwrap_or(0.2),
+                gain: v.get(4).copied().unwrap_or(0.0),
+                team_gain: v.get(5).copied().unwrap_or(0.0),
+                others_only: v.get(6).is_some_and(|&x| x > 0.0),
+            }
         })
         .collect();
-    let agents: Vec<usize> = a.get(5).map_or(vec![1, 2, 4, 6, 8, 10], |s| s.split(',').map(|x| x.parse().unwrap()).collect());
+    let agents: Vec<usize> = a.get(5).map_or(vec![1, 2, 4, 6, 8, 10], |s| {
+        s.split(',').map(|x| x.parse().unwrap()).collect()
+    });
     let mut total = vec![(0.0f64, 0.0f64); sets.len() + 1];
     for &size in &sizes {
         for p in [0.85, 0.15] {
             for &ag in &agents {
-                let g = Group { size, p, agents: ag };
+                let g = Group {
+                    size,
+                    p,
+                    agents: ag,
+                };
                 let res: Vec<Vec<(u32, u64)>> = (0..runs)
                     .into_par_iter()
                     .map(|r| {
                         let (m, st) = Maze::generate(size, p, ag, maze_seed(seed, &g, r)).unwrap();
-                        if size <= 31 { one::<1024>(&m, &st, &sets) } else { one::<4096>(&m, &st, &sets) }
+                        if size <= 31 {
+                            one::<1024>(&m, &st, &sets)
+                        } else {
+                            one::<4096>(&m, &st, &sets)
+                        }
                     })
                     .collect();
                 let n = res.len() as f64;

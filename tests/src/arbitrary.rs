@@ -62,7 +62,7 @@ impl Case {
         let cols = 3 + usize::from(b.u8() % 30);
         let style = b.u8();
         let density = b.u8();
-        let method = MethodKind::ALL[usize::from(b.u8()) % MethodKind::ALL.len()];
+        let method = MethodKind::EVERY[usize::from(b.u8()) % MethodKind::EVERY.len()];
         // 0 (invalid) one time in sixteen.
         let view_range = match b.u8() {
             v if v % 16 == 0 => 0,

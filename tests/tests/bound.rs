@@ -46,9 +46,16 @@ fn no_run_of_any_method_beats_the_lower_bound() {
                 if kind == MethodKind::Hedac && i % 4 != 0 {
                     continue;
                 }
-                let m = AnyMethod::new(kind, &Params::default(), Xoshiro256PlusPlus::seed_from_u64(i))
-                    .unwrap();
-                let cfg = Config { view_range: range, ..Config::default() };
+                let m = AnyMethod::new(
+                    kind,
+                    &Params::default(),
+                    Xoshiro256PlusPlus::seed_from_u64(i),
+                )
+                .unwrap();
+                let cfg = Config {
+                    view_range: range,
+                    ..Config::default()
+                };
                 let mut ex: Box<Explorer<C, A, _>> =
                     Box::new(Explorer::new(&g, &starts, m, cfg).unwrap());
                 let mut world = g.clone();
@@ -81,7 +88,10 @@ fn no_run_of_any_method_beats_the_lower_bound() {
     let explored: usize = checked.iter().map(|c| c.0).sum();
     let tight: usize = checked.iter().map(|c| c.1).sum();
     // Nearly every run completes, and the bound is reached by some: it is not vacuous.
-    assert!(explored as u64 > mazes * 6, "only {explored} runs explored their maze");
+    assert!(
+        explored as u64 > mazes * 6,
+        "only {explored} runs explored their maze"
+    );
     assert!(tight > 0, "no run met the bound");
 }
 
@@ -96,8 +106,12 @@ fn an_unexplorable_maze_has_no_bound_and_no_complete_run() {
         lower_bound(&g, &s, 2, 64, &mut scratch),
         Err(BoundError::Unexplorable { .. })
     ));
-    let m = AnyMethod::new(MethodKind::CuNew, &Params::default(), Xoshiro256PlusPlus::seed_from_u64(0))
-        .unwrap();
+    let m = AnyMethod::new(
+        MethodKind::CuNew,
+        &Params::default(),
+        Xoshiro256PlusPlus::seed_from_u64(0),
+    )
+    .unwrap();
     let mut ex: Explorer<C, A, _> = Explorer::new(&g, &s, m, Config::default()).unwrap();
     let mut world = g.clone();
     assert_ne!(ex.run(&mut world).unwrap(), StopReason::Explored);

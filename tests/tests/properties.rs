@@ -99,8 +99,8 @@ proptest! {
     /// Step by step, for every method: sensing writes only true values, no two agents share
     /// a cell, none stands on a wall, and every generated maze ends explored.
     #[test]
-    fn every_method_explores_truthfully((size, p, agents, seed) in arb_world(), k in 0usize..7) {
-        let kind = MethodKind::ALL[k];
+    fn every_method_explores_truthfully((size, p, agents, seed) in arb_world(), k in 0usize..8) {
+        let kind = MethodKind::EVERY[k];
         let (mut g, starts) = world(size, p, agents.min(4), seed);
         let mut ex = explorer(kind, &g, &starts, seed);
         let mut steps = 0u64;

@@ -86,7 +86,7 @@ fn hedac_with_a_pocket_ends_and_reports_it() {
 #[test]
 fn a_failed_robot_is_an_obstacle_and_the_rest_explore() {
     let text = "###########\n#.........#\n#.###.###.#\n#.........#\n###########";
-    for kind in MethodKind::ALL {
+    for kind in MethodKind::EVERY {
         let mut g = grid(text);
         let d = g.dims();
         let starts = [d.cell(1, 1).unwrap(), d.cell(3, 9).unwrap()];

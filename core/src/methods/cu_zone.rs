@@ -7,14 +7,16 @@
 //! e(k) = d(k) + territory * max(0, d(k) - d_other(k)) + spread * crowd(k)
 //! ```
 //!
-//! where `d` is the agent's distance on the planning grid (section 3), `d_other(k)` the
-//! distance (agents not blocking) from the nearest *other* working agent, and `crowd(k)` =
-//! sum over the other agents' unknown goals `g` of `max(0, radius - manhattan(k, g))`.
-//! So an agent prefers the unknown cells it is the nearest to (its zone) and keeps away from
-//! where the others are already heading. Among the cells of smallest `e`, cu_new's score
-//! (team Manhattan sum plus `lambda` times the path's unexplored view) decides, in row-major
-//! order, exactly as in cu_new; with `territory = spread = 0` the method is cu_new. Goals are
-//! kept while unknown and reserved as in cu_new. Path: rule SNEW.
+//! plus `gain * Unex(k)` for a lone working agent, where `d` is the agent's distance on the
+//! planning grid (section 3), `d_other(k)` the distance (agents not blocking) from the nearest
+//! *other* working agent, and `crowd(k)` = sum over the other agents' unknown goals `g` of
+//! `max(0, r - manhattan(k, g))` with `r = radius + (rows + cols) / 8`. So an agent prefers
+//! the unknown cells it is the nearest to (its zone), keeps away from where the others are
+//! already heading, and, alone, clears small unknown pockets before leaving them. Among the
+//! cells of smallest `e`, cu_new's score (team Manhattan sum plus `lambda` times the path's
+//! unexplored view) decides, in row-major order, exactly as in cu_new; with `territory =
+//! spread = gain = 0` the method is cu_new. Goals are kept while unknown and reserved as in
+//! cu_new. Path: rule SNEW.
 //!
 //! Memory: one distance table per agent (`AGENTS x CELLS` u16), like cu_bso's.
 
@@ -86,7 +88,8 @@ impl<const CELLS: usize, const AGENTS: usize> Default for CuZone<CELLS, AGENTS> 
 }
 
 impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
-    /// cu_zone with the given weights (non-finite or negative weights count as 0).
+    /// cu_zone with the given weights (a non-finite or negative territory, spread or lambda
+    /// counts as 0; a non-finite gain as 0).
     pub const fn new(params: ZoneParams) -> Self {
         CuZone {
             params,
@@ -111,7 +114,7 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
     }
 
     /// The effective distance of unknown cell `k` for `agent` whose planning-grid distance is
-    /// `d`; `goals` are the other agents' unknown goals.
+    /// `d` (see the module documentation).
     fn effective(&self, team: &Team<CELLS, AGENTS>, agent: AgentId, k: Cell, d: u16) -> f64 {
         let territory = Self::weight(self.params.territory);
         let spread = Self::weight(self.params.spread);
