@@ -454,7 +454,7 @@ mod tests {
         ];
         let b = lower_bound(&g, &starts, 2, 64, &mut s).unwrap();
         assert_eq!(b.sight, 2, "{b:?}");
-        assert!(b.rounds >= 2 && b.rounds <= 2, "{b:?}");
+        assert_eq!(b.rounds, 2, "{b:?}");
     }
 
     #[test]

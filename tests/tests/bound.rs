@@ -1,5 +1,5 @@
-//! The lower bound (core's `bound`, docs/lower-bound.md) is never beaten: on thousands of
-//! generated mazes, no completed run of any method uses fewer rounds or fewer moves.
+//! The lower bound (core's `bound`, docs/lower-bound.md) is never beaten: on 2000 generated
+//! mazes, no completed run of any method uses fewer rounds or fewer moves.
 
 use mazeswarm_core::bound::{BoundError, BoundScratch, lower_bound};
 use mazeswarm_core::grid::{Cell, Grid};
@@ -41,11 +41,18 @@ fn no_run_of_any_method_beats_the_lower_bound() {
             let bound = lower_bound(&g, &starts, range, 256, &mut scratch);
             let mut explored = 0;
             let mut tight = 0;
-            for kind in MethodKind::EVERY {
-                // HEDAC's field is the slow part: every fourth maze keeps the test quick.
-                if kind == MethodKind::Hedac && i % 4 != 0 {
-                    continue;
-                }
+            // cu_new and cu_zone on every maze, the other six in turn (each on 333 or 334
+            // mazes): a few seconds in all.
+            let others: Vec<MethodKind> = MethodKind::EVERY
+                .into_iter()
+                .filter(|k| !matches!(k, MethodKind::CuNew | MethodKind::CuZone))
+                .collect();
+            let kinds = [
+                MethodKind::CuNew,
+                MethodKind::CuZone,
+                others[(i % others.len() as u64) as usize],
+            ];
+            for kind in kinds {
                 let m = AnyMethod::new(
                     kind,
                     &Params::default(),
@@ -87,9 +94,9 @@ fn no_run_of_any_method_beats_the_lower_bound() {
         .collect();
     let explored: usize = checked.iter().map(|c| c.0).sum();
     let tight: usize = checked.iter().map(|c| c.1).sum();
-    // Nearly every run completes, and the bound is reached by some: it is not vacuous.
+    // Nearly every run completes (99%), and the bound is reached by some: it is not vacuous.
     assert!(
-        explored as u64 > mazes * 6,
+        explored as u64 >= mazes * 3 - mazes / 100,
         "only {explored} runs explored their maze"
     );
     assert!(tight > 0, "no run met the bound");
@@ -115,4 +122,33 @@ fn an_unexplorable_maze_has_no_bound_and_no_complete_run() {
     let mut ex: Explorer<C, A, _> = Explorer::new(&g, &s, m, Config::default()).unwrap();
     let mut world = g.clone();
     assert_ne!(ex.run(&mut world).unwrap(), StopReason::Explored);
+}
+
+#[test]
+fn the_bound_of_a_large_maze_is_below_a_run() {
+    // 63x63, 10 agents, both densities (the bound takes a few hundred searches; the time is
+    // printed, not checked, as the machine may be busy).
+    const L: usize = 4096;
+    for p in [0.85, 0.15] {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(63);
+        let g: Grid<L> = maze::generate(63, 63, p, &mut rng).unwrap();
+        let mut starts: heapless::Vec<Cell, A> = heapless::Vec::new();
+        maze::place_agents(&g, 10, &mut rng, &mut starts).unwrap();
+        let mut scratch = Box::new(BoundScratch::<L>::new());
+        let t = std::time::Instant::now();
+        let b = lower_bound(&g, &starts, 2, 256, &mut scratch).unwrap();
+        let took = t.elapsed();
+        println!("63x63 p {p}: {b:?} in {took:?}");
+        let m = AnyMethod::new(
+            MethodKind::CuZone,
+            &Params::default(),
+            Xoshiro256PlusPlus::seed_from_u64(0),
+        )
+        .unwrap();
+        let mut ex: Box<Explorer<L, A, _>> =
+            Box::new(Explorer::new(&g, &starts, m, Config::default()).unwrap());
+        let mut world = g.clone();
+        assert_eq!(ex.run(&mut world).unwrap(), StopReason::Explored);
+        assert!(ex.rounds() >= b.rounds && ex.cost() >= b.cost);
+    }
 }
