@@ -29,13 +29,17 @@ pub enum Metric {
     MapQuality,
     /// Known interior / interior cells.
     Coverage,
+    /// Fewest rounds any team could need on the run's maze and starts (docs/lower-bound.md).
+    RoundsLowerBound,
+    /// Rounds / the lower bound, for runs that explored their maze.
+    Gap,
     /// 1 for a run that ended explored, else 0: its mean is the completion rate.
     Explored,
 }
 
 impl Metric {
     /// Every metric, in the order of `summary.csv`.
-    pub const ALL: [Metric; 9] = [
+    pub const ALL: [Metric; 11] = [
         Metric::Rounds,
         Metric::Cost,
         Metric::Efficiency,
@@ -44,6 +48,8 @@ impl Metric {
         Metric::PlanningS,
         Metric::MapQuality,
         Metric::Coverage,
+        Metric::RoundsLowerBound,
+        Metric::Gap,
         Metric::Explored,
     ];
 
@@ -72,6 +78,8 @@ impl Metric {
             Metric::PlanningS => "planning_s",
             Metric::MapQuality => "map_quality",
             Metric::Coverage => "coverage",
+            Metric::RoundsLowerBound => "rounds_lower_bound",
+            Metric::Gap => "gap",
             Metric::Explored => "explored",
         }
     }
@@ -87,6 +95,8 @@ impl Metric {
             Metric::PlanningS => "Planning time (s)",
             Metric::MapQuality => "Map quality",
             Metric::Coverage => "Coverage",
+            Metric::RoundsLowerBound => "Lower bound on rounds",
+            Metric::Gap => "Gap to the lower bound (rounds / bound)",
             Metric::Explored => "Completion rate",
         }
     }
@@ -115,6 +125,8 @@ impl Metric {
             Metric::PlanningS => r.planning_s,
             Metric::MapQuality => Some(r.map_quality),
             Metric::Coverage => Some(r.coverage),
+            Metric::RoundsLowerBound => r.rounds_lower_bound.map(f64::from),
+            Metric::Gap => r.gap.filter(|g| g.is_finite()),
             Metric::Explored => Some(f64::from(u8::from(r.stopped == StopReason::Explored))),
         }
     }

@@ -116,6 +116,9 @@ pub fn report(
     if let Some(section) = crate::lambda::section(&plots, cfg, rows)? {
         md.push_str(&section);
     }
+    if let Some(section) = crate::beyond::section(&plots, cfg, rows, &summary)? {
+        md.push_str(&section);
+    }
     let p = dir.join("report.md");
     write_atomic(&p, md.as_bytes()).map_err(SweepError::io(&p))
 }

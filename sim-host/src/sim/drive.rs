@@ -106,6 +106,9 @@ pub(super) fn drive<const C: usize, const A: usize, M: Method<C, A>>(
         trace_checksum: format!("{:#018x}", hash.value()),
         activity: odo.activity(),
         energy_j: EnergyModel::default().joules(&odo.activity()),
+        rounds_lower_bound: None,
+        cost_lower_bound: None,
+        gap: None,
         trace,
         goals,
     })

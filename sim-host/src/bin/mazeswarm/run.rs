@@ -85,7 +85,9 @@ pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     };
     let r = simulate(&maze, &starts, &spec, record);
     bar.finish_and_clear();
-    let r = r?.priced(&a.energy.energy.model());
+    let r = r?
+        .priced(&a.energy.energy.model())
+        .bounded(mazeswarm_sim::bound::of(&maze, &starts, spec.view_range));
     if let Some(g) = gif {
         g.finish()?;
     }
@@ -108,6 +110,10 @@ pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         "energy           {:.1} J  ({} moves, {} + {} turns of 90/180 degrees, {} idle robot-rounds)",
         r.energy_j, act.moves, act.turns_90, act.turns_180, act.idle_rounds
     );
+    if let (Some(lb), Some(clb)) = (r.rounds_lower_bound, r.cost_lower_bound) {
+        let gap = r.gap.map_or("-".to_owned(), |g| format!("{g:.3}"));
+        println!("lower bound      {lb} rounds, {clb} moves  (gap {gap})");
+    }
     if r.unknown_left > 0 {
         println!(
             "unknown left     {} ({} unreachable)",
