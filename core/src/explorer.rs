@@ -479,10 +479,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
             return Some(StopReason::RoundLimit);
         }
         let waiting = self.pending.iter().any(Option::is_some);
-        if self.method.ends_when_unreachable()
-            && !waiting
-            && self.unreachable_unknown() == self.team.map.unknown_count()
-        {
+        if self.method.ends_when_unreachable() && !waiting && !self.unknown_reachable() {
             return Some(StopReason::RoundLimit);
         }
         None
@@ -560,6 +557,18 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
             .unknown_cells()
             .filter(|c| dist[c.index()] == crate::search::INF)
             .count()
+    }
+
+    /// True if a working agent can reach an unknown cell (walls block, agents do not): the
+    /// search stops at the nearest one.
+    fn unknown_reachable(&mut self) -> bool {
+        let starts: Vec<Cell, AGENTS> = self.team.active_positions().collect();
+        let map = &self.team.map;
+        self.bfs
+            .run_nearest_multi(map, &starts, crate::search::Blocking::NoAgents, |c| {
+                map.is_unknown(c)
+            })
+            .is_some()
     }
 
     /// Observations the link has delayed and not yet delivered.

@@ -6,9 +6,9 @@
 
 use crate::grid::{Cell, Dims, Grid, MAX_CELLS, Terrain};
 
-const KNOWN: u8 = 1;
-const WALL: u8 = 2;
-const AGENT: u8 = 4;
+pub(crate) const KNOWN: u8 = 1;
+pub(crate) const WALL: u8 = 2;
+pub(crate) const AGENT: u8 = 4;
 
 /// What the team knows of one cell.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -26,7 +26,11 @@ pub enum Knowledge {
 pub struct KnownMap<const CELLS: usize> {
     dims: Dims,
     cells: [u8; CELLS],
-    unknown_interior: u32,
+    // At most `MAX_CELLS` interior cells: fits.
+    unknown_interior: u16,
+    // True once a cell of the outer ring has been learned free (only a world that breaks the
+    // model reports one): searches then check every step against the grid's edges.
+    ring_open: bool,
 }
 
 impl<const CELLS: usize> KnownMap<CELLS> {
@@ -47,6 +51,7 @@ impl<const CELLS: usize> KnownMap<CELLS> {
             dims: Dims::ONE,
             cells: [0; CELLS],
             unknown_interior: 0,
+            ring_open: false,
         }
     }
 
@@ -57,7 +62,8 @@ impl<const CELLS: usize> KnownMap<CELLS> {
             return false;
         }
         self.dims = dims;
-        self.unknown_interior = dims.interior_len() as u32;
+        self.unknown_interior = dims.interior_len() as u16;
+        self.ring_open = false;
         self.cells[..dims.len()].fill(0);
         for c in dims.cells() {
             if dims.is_ring(c) {
@@ -74,8 +80,22 @@ impl<const CELLS: usize> KnownMap<CELLS> {
 
     /// The flags of `c`; a cell outside the capacity reads as a known wall.
     #[inline]
-    fn flags(&self, c: Cell) -> u8 {
+    pub(crate) fn flags(&self, c: Cell) -> u8 {
         self.cells.get(c.index()).copied().unwrap_or(KNOWN | WALL)
+    }
+
+    /// The flags of every cell of the map, row-major.
+    #[inline]
+    pub(crate) fn flag_slice(&self) -> &[u8] {
+        self.cells.get(..self.dims.len()).unwrap_or(&[])
+    }
+
+    /// True while every cell of the outer ring is known to be a wall (always, unless a world
+    /// reported a ring cell free): a search from any cell then never leaves the grid through
+    /// an interior cell, so it needs no edge checks.
+    #[inline]
+    pub fn ring_closed(&self) -> bool {
+        !self.ring_open
     }
 
     /// What is known of `c`.
@@ -125,9 +145,15 @@ impl<const CELLS: usize> KnownMap<CELLS> {
             return false;
         };
         let was_unknown = *b & KNOWN == 0;
+        // Ring cells are known walls from the start: only they can be known walls learned free
+        // here (an interior wall is never relearned by a truthful world either).
+        let wall_to_free = *b & WALL != 0 && t == Terrain::Free;
         *b = (*b & AGENT) | KNOWN | if t == Terrain::Wall { WALL } else { 0 };
         if was_unknown && !self.dims.is_ring(c) {
             self.unknown_interior -= 1;
+        }
+        if wall_to_free && self.dims.is_ring(c) {
+            self.ring_open = true;
         }
         was_unknown
     }

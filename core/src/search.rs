@@ -4,10 +4,12 @@
 //! asked to. Distances are `u16` with [`INF`] for unreachable cells. Paths are rebuilt by
 //! walking back from the goal, one cell at a time, to a neighbour one step closer to the start.
 
+use core::ops::Range;
+
 use heapless::Vec;
 
 use crate::grid::{Cell, Dims, Dir};
-use crate::map::KnownMap;
+use crate::map::{AGENT, KnownMap, WALL};
 
 /// Distance of a cell the search did not reach.
 pub const INF: u16 = u16::MAX;
@@ -65,47 +67,106 @@ pub fn bfs_multi_into<const CELLS: usize>(
     dist: &mut [u16],
     queue: &mut Vec<u16, CELLS>,
 ) {
-    let dims = map.dims();
-    let n = dims.len();
-    let dist = &mut dist[..n];
+    let n = map.dims().len();
+    let Some(dist) = dist.get_mut(..n) else {
+        return;
+    };
     dist.fill(INF);
     queue.clear();
+    search(map, starts, blocking, target, dist, queue, |_, _| false);
+}
+
+/// The search itself, level by level. `dist` must read [`INF`] for every cell of the map and
+/// `queue` must be empty. After each complete level (every cell at distance `d` has its
+/// distance; none farther has one), `stop(d, cells of the level)` may end the search: then
+/// the level's distance and its range in `queue` are returned. Reaching `target` also ends it.
+///
+/// Every cell reached is pushed on `queue` once, in order of distance, so the queue is also
+/// the list of the cells whose distance was set.
+fn search<const CELLS: usize>(
+    map: &KnownMap<CELLS>,
+    starts: &[Cell],
+    blocking: Blocking,
+    target: Option<Cell>,
+    dist: &mut [u16],
+    queue: &mut Vec<u16, CELLS>,
+    mut stop: impl FnMut(u16, &[u16]) -> bool,
+) -> Option<(u16, Range<usize>)> {
+    let dims = map.dims();
+    let flags = map.flag_slice();
     for &s in starts {
-        if dist[s.index()] == 0 {
+        let Some(ds) = dist.get_mut(s.index()) else {
+            continue;
+        };
+        if *ds == 0 {
             continue;
         }
-        dist[s.index()] = 0;
+        *ds = 0;
         if queue.push(s.0).is_err() || target == Some(s) {
-            return;
+            return None;
         }
     }
-    let agents_block = blocking == Blocking::Agents;
+    let mask = if blocking == Blocking::Agents {
+        WALL | AGENT
+    } else {
+        WALL
+    };
+    let target = target.map_or(usize::MAX, Cell::index);
     let cols = dims.cols();
     let rows = dims.rows();
+    // With the ring a known wall, only the start can lie on it; every other cell the search
+    // expands is interior, its four neighbours inside the grid. From a start on the ring a
+    // neighbour index either leaves the grid (rejected below) or wraps onto another ring cell,
+    // a wall. So the index arithmetic needs no edge checks.
+    let ring_closed = map.ring_closed();
     let mut head = 0;
-    while let Some(&i) = queue.get(head) {
-        head += 1;
-        let i = i as usize;
-        let d = dist[i] + 1;
-        let (r, c) = (i / cols, i % cols);
-        // Order of expansion does not change BFS distances.
-        let mut visit = |j: usize| -> bool {
-            if dist[j] == INF && map.is_passable(Cell(j as u16), agents_block) {
-                dist[j] = d;
-                if queue.push(j as u16).is_err() {
-                    return true;
-                }
-                return target.is_some_and(|t| t.index() == j);
-            }
-            false
-        };
-        if (r > 0 && visit(i - cols))
-            || (r + 1 < rows && visit(i + cols))
-            || (c > 0 && visit(i - 1))
-            || (c + 1 < cols && visit(i + 1))
-        {
-            return;
+    let mut level_start = 0;
+    let mut d: u16 = 0;
+    loop {
+        let level_end = queue.len();
+        let level = queue.get(level_start..level_end).unwrap_or(&[]);
+        if stop(d, level) {
+            return Some((d, level_start..level_end));
         }
+        if level.is_empty() {
+            return None;
+        }
+        d = d.saturating_add(1);
+        while head < level_end {
+            let &i = queue.get(head)?;
+            head += 1;
+            let i = usize::from(i);
+            let next = if ring_closed {
+                [
+                    i.wrapping_sub(cols),
+                    i.wrapping_add(cols),
+                    i.wrapping_sub(1),
+                    i.wrapping_add(1),
+                ]
+            } else {
+                let (r, c) = (i / cols, i % cols);
+                [
+                    if r > 0 { i - cols } else { usize::MAX },
+                    if r + 1 < rows { i + cols } else { usize::MAX },
+                    if c > 0 { i - 1 } else { usize::MAX },
+                    if c + 1 < cols { i + 1 } else { usize::MAX },
+                ]
+            };
+            // Order of expansion does not change BFS distances.
+            for j in next {
+                let (Some(dj), Some(&f)) = (dist.get_mut(j), flags.get(j)) else {
+                    continue;
+                };
+                if *dj == INF && f & mask == 0 {
+                    *dj = d;
+                    // Each cell is pushed once: at most the map's cells, within capacity.
+                    if queue.push(j as u16).is_err() || j == target {
+                        return None;
+                    }
+                }
+            }
+        }
+        level_start = level_end;
     }
 }
 
@@ -198,6 +259,36 @@ impl<const CELLS: usize> Bfs<CELLS> {
         }
     }
 
+    // Invariant: `dist` reads INF everywhere but at the cells listed in `queue` (those the
+    // last search reached). A new search resets just those: a search that stops early costs
+    // what it visits, not the whole map.
+    fn clean(&mut self) {
+        if self.queue.len() >= CELLS / 4 {
+            self.dist.fill(INF);
+        } else {
+            for &c in &self.queue {
+                if let Some(d) = self.dist.get_mut(usize::from(c)) {
+                    *d = INF;
+                }
+            }
+        }
+        self.queue.clear();
+    }
+
+    fn go(
+        &mut self,
+        map: &KnownMap<CELLS>,
+        starts: &[Cell],
+        blocking: Blocking,
+        target: Option<Cell>,
+        stop: impl FnMut(u16, &[u16]) -> bool,
+    ) -> Option<(u16, Range<usize>)> {
+        self.clean();
+        let n = map.dims().len();
+        let dist = self.dist.get_mut(..n)?;
+        search(map, starts, blocking, target, dist, &mut self.queue, stop)
+    }
+
     /// Runs a search from `start`; see [`bfs_into`].
     pub fn run(
         &mut self,
@@ -206,14 +297,35 @@ impl<const CELLS: usize> Bfs<CELLS> {
         blocking: Blocking,
         target: Option<Cell>,
     ) {
-        bfs_into(
-            map,
-            start,
-            blocking,
-            target,
-            &mut self.dist,
-            &mut self.queue,
-        );
+        self.go(map, &[start], blocking, target, |_, _| false);
+    }
+
+    /// Runs a search from `start` only as far as the nearest cells that `accept` takes: it
+    /// stops once every cell at their distance has its distance (cells farther keep [`INF`]).
+    /// Returns that distance and the range of [`reached`](Self::reached) holding the cells at
+    /// it (those accepted among them, and others), or `None` if no reachable cell is accepted
+    /// (the search then covered everything reachable).
+    pub fn run_nearest(
+        &mut self,
+        map: &KnownMap<CELLS>,
+        start: Cell,
+        blocking: Blocking,
+        accept: impl FnMut(Cell) -> bool,
+    ) -> Option<(u16, Range<usize>)> {
+        self.run_nearest_multi(map, &[start], blocking, accept)
+    }
+
+    /// [`run_nearest`](Self::run_nearest) from several starts at once.
+    pub fn run_nearest_multi(
+        &mut self,
+        map: &KnownMap<CELLS>,
+        starts: &[Cell],
+        blocking: Blocking,
+        mut accept: impl FnMut(Cell) -> bool,
+    ) -> Option<(u16, Range<usize>)> {
+        self.go(map, starts, blocking, None, |_, level| {
+            level.iter().any(|&c| accept(Cell(c)))
+        })
     }
 
     /// Runs a search writing into another distance slice, using this scratch's queue.
@@ -224,25 +336,43 @@ impl<const CELLS: usize> Bfs<CELLS> {
         blocking: Blocking,
         dist: &mut [u16],
     ) {
+        // Leaves `self.dist` all INF, so the queue's new content keeps the invariant.
+        self.clean();
         bfs_into(map, start, blocking, None, dist, &mut self.queue);
     }
 
     /// Runs a search from several starts at once (agents block per `blocking`).
     pub fn run_multi(&mut self, map: &KnownMap<CELLS>, starts: &[Cell], blocking: Blocking) {
-        bfs_multi_into(map, starts, blocking, None, &mut self.dist, &mut self.queue);
+        self.go(map, starts, blocking, None, |_, _| false);
     }
 
-    /// Distances of the last search ([`INF`] = unreachable).
+    /// Distances of the last search ([`INF`] = unreachable, or not reached by a search that
+    /// stopped early).
     pub fn dist(&self) -> &[u16] {
         &self.dist
     }
 
     /// Distance of one cell from the last search's start, `None` if unreachable.
     pub fn distance(&self, c: Cell) -> Option<u16> {
-        match self.dist[c.index()] {
+        match self.dist.get(c.index()).copied().unwrap_or(INF) {
             INF => None,
             d => Some(d),
         }
+    }
+
+    /// The cells the last search reached, in order of distance (for a search that stopped
+    /// early, those with a distance), or those in `range` of that order.
+    pub fn reached(&self, range: Range<usize>) -> impl Iterator<Item = Cell> + '_ {
+        self.queue
+            .get(range)
+            .unwrap_or(&[])
+            .iter()
+            .map(|&c| Cell(c))
+    }
+
+    /// Number of cells the last search reached.
+    pub fn reached_len(&self) -> usize {
+        self.queue.len()
     }
 }
 

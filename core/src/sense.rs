@@ -6,7 +6,7 @@
 use core::convert::Infallible;
 
 use crate::grid::{Cell, Dims, Dir, Grid, Terrain};
-use crate::map::KnownMap;
+use crate::map::{AGENT, KNOWN, KnownMap, WALL};
 
 /// Index of an agent in the team's fixed order.
 pub type AgentId = usize;
@@ -66,12 +66,25 @@ impl<W: World + ?Sized> World for &mut W {
 /// Free cells along a ray of the true grid, as [`World::look`] reports them.
 pub fn free_run<const CELLS: usize>(grid: &Grid<CELLS>, from: Cell, dir: Dir, range: u8) -> u8 {
     let dims = grid.dims();
-    let mut n = 0;
-    while n < range {
-        match dims.offset(from, dir, n as usize + 1) {
-            Some(c) if grid.terrain(c) == Terrain::Free => n += 1,
-            _ => break,
+    if from.index() >= dims.len() {
+        let mut n = 0;
+        while n < range {
+            match dims.offset(from, dir, n as usize + 1) {
+                Some(c) if grid.terrain(c) == Terrain::Free => n += 1,
+                _ => break,
+            }
         }
+        return n;
+    }
+    let (inside, delta) = ray(&dims, dims.coords(from), dir, range);
+    let mut i = from.index() as isize;
+    let mut n = 0;
+    for _ in 0..inside {
+        i += delta;
+        if !grid.is_free(Cell(i as u16)) {
+            break;
+        }
+        n += 1;
     }
     n
 }
@@ -80,6 +93,38 @@ pub fn free_run<const CELLS: usize>(grid: &Grid<CELLS>, from: Cell, dir: Dir, ra
 /// the reported free cells, then the wall that ended the ray if it is inside the grid.
 /// A reading larger than the range, or past the edge, is clipped.
 pub fn sense<const CELLS: usize, W: World>(
+    map: &mut KnownMap<CELLS>,
+    world: &mut W,
+    agent: AgentId,
+    at: Cell,
+    range: u8,
+) -> Result<(), W::Error> {
+    let dims = map.dims();
+    if at.index() >= dims.len() {
+        return sense_by_offsets(map, world, agent, at, range);
+    }
+    let rc = dims.coords(at);
+    map.learn(at, Terrain::Free);
+    for dir in Dir::RAYS {
+        let seen = world.look(agent, at, dir, range)?.min(range);
+        // The reported free cells while inside the grid, then the wall that ended the ray if
+        // it is inside.
+        let (inside, delta) = ray(&dims, rc, dir, range);
+        let free = usize::from(seen).min(inside);
+        let mut i = at.index() as isize;
+        for _ in 0..free {
+            i += delta;
+            map.learn(Cell(i as u16), Terrain::Free);
+        }
+        if seen < range && usize::from(seen) < inside {
+            map.learn(Cell((i + delta) as u16), Terrain::Wall);
+        }
+    }
+    Ok(())
+}
+
+/// [`sense`] step by step with [`Dims::offset`] (for a cell outside the map).
+fn sense_by_offsets<const CELLS: usize, W: World>(
     map: &mut KnownMap<CELLS>,
     world: &mut W,
     agent: AgentId,
@@ -109,9 +154,54 @@ pub fn sense<const CELLS: usize, W: World>(
     Ok(())
 }
 
+/// How many steps `k = 1, 2, ...` along `dir` from `(r, c)` stay inside a `rows x cols`
+/// grid, at most `range`; and the index offset of one step.
+#[inline]
+fn ray(dims: &Dims, (r, c): (usize, usize), dir: Dir, range: u8) -> (usize, isize) {
+    let (dr, dc) = dir.delta();
+    let mut k = usize::from(range);
+    match dr {
+        -1 => k = k.min(r),
+        1 => k = k.min(dims.rows().saturating_sub(r + 1)),
+        _ => {}
+    }
+    match dc {
+        -1 => k = k.min(c),
+        1 => k = k.min(dims.cols().saturating_sub(c + 1)),
+        _ => {}
+    }
+    (k, isize::from(dr) * dims.cols() as isize + isize::from(dc))
+}
+
 /// `Unex(x)`: unknown cells the eight rays reach from `x` on the known map, steps `1..=range`
 /// inside the grid; a ray ends (without counting) at a known wall or an agent's cell.
 pub fn unex<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8) -> u32 {
+    let dims: Dims = map.dims();
+    if x.index() >= dims.len() {
+        return unex_by_offsets(map, x, range);
+    }
+    let flags = map.flag_slice();
+    let at = dims.coords(x);
+    let mut count = 0;
+    for dir in Dir::RAYS {
+        let (steps, delta) = ray(&dims, at, dir, range);
+        let mut i = x.index() as isize;
+        for _ in 0..steps {
+            i += delta;
+            let f = flags.get(i as usize).copied().unwrap_or(WALL);
+            if f & (WALL | AGENT) != 0 {
+                break;
+            }
+            if f & KNOWN == 0 {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+/// [`unex`] step by step with [`Dims::offset`] (for a cell outside the map).
+fn unex_by_offsets<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8) -> u32 {
     let dims: Dims = map.dims();
     let mut count = 0;
     for dir in Dir::RAYS {

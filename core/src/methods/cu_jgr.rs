@@ -7,7 +7,7 @@ use core::f64::consts::PI;
 
 use crate::grid::Cell;
 use crate::methods::{Method, MethodKind, goal_step};
-use crate::search::{Bfs, Blocking, INF, PathRule};
+use crate::search::{Bfs, Blocking, PathRule};
 use crate::sense::{AgentId, unex};
 use crate::team::Team;
 
@@ -49,23 +49,36 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuJgr {
                 continue;
             }
             let at = team.position(i);
-            bfs.run(team.map(), at, Blocking::Agents, None);
+            let map = team.map();
+            bfs.run(map, at, Blocking::Agents, None);
             let dist = bfs.dist();
+            // The reachable unknown cells, in order of distance (the search's order).
             let reachable = || {
-                team.map()
-                    .unknown_cells()
-                    .filter(|c| dist[c.index()] != INF)
+                bfs.reached(0..bfs.reached_len())
+                    .filter(|&c| map.is_unknown(c))
             };
-            let l_max = reachable().map(|c| dist[c.index()] as u32 + 1).max();
+            // The last of them is the farthest.
+            let l_max = reachable().last().map(|c| u32::from(dist[c.index()]) + 1);
             let mut goal = at;
             if let Some(l_max) = l_max {
+                // The first cell in row-major order with a score strictly greater than every
+                // earlier one, starting from -1: the greatest score above -1, ties to the
+                // smallest cell. The score only falls with the distance and grows with Unex,
+                // which is at most 8 R: once the best Unex at the current distance could not
+                // reach the best score, no farther cell can either.
+                let score = |u: u32, l: u32| {
+                    f64::from(u) / area - self.lambda * (f64::from(l) / f64::from(l_max))
+                };
+                let max_unex = 8 * u32::from(range);
                 let mut best = -1.0;
                 for a in reachable() {
-                    let l = dist[a.index()] as u32 + 1;
-                    let score = f64::from(unex(team.map(), a, range)) / area
-                        - self.lambda * (f64::from(l) / f64::from(l_max));
-                    if score > best {
-                        best = score;
+                    let l = u32::from(dist[a.index()]) + 1;
+                    if score(max_unex, l) < best {
+                        break;
+                    }
+                    let s = score(unex(map, a, range), l);
+                    if s > best || (s == best && a < goal && best > -1.0) {
+                        best = s;
                         goal = a;
                     }
                 }

@@ -7,7 +7,7 @@
 use rand_core::Rng;
 
 use crate::grid::Cell;
-use crate::methods::nf::nearest_unknown;
+use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind};
 use crate::search::{Bfs, Blocking, INF, closer_neighbours};
 use crate::sense::AgentId;
@@ -42,23 +42,21 @@ impl<const CELLS: usize, const AGENTS: usize, R: Rng> Method<CELLS, AGENTS> for 
                 continue;
             }
             let at = team.position(i);
-            bfs.run(team.map(), at, Blocking::Agents, None);
+            let map = team.map();
             let mut goal = at;
-            if let Some((_, min, _)) = nearest_unknown(team, bfs, |_| true) {
-                let dist = bfs.dist();
+            if let Some(near) = nearest(map, bfs, at, Blocking::Agents, |c| map.is_unknown(c)) {
+                // The first nearest cell in row-major order with the greatest utility: the
+                // greatest, ties to the smallest cell (utilities are never below 0).
                 let mut best: i64 = -1;
-                for k in team
-                    .map()
-                    .unknown_cells()
-                    .filter(|c| dist[c.index()] == min)
-                {
-                    let utility: u32 = team
-                        .active_agents()
-                        .filter(|&j| j != i)
-                        .map(|j| dims.manhattan(k, team.position(j)))
-                        .sum();
-                    if i64::from(utility) > best {
-                        best = i64::from(utility);
+                for k in bfs.reached(near.level).filter(|&c| map.is_unknown(c)) {
+                    let utility = i64::from(
+                        team.active_agents()
+                            .filter(|&j| j != i)
+                            .map(|j| dims.manhattan(k, team.position(j)))
+                            .sum::<u32>(),
+                    );
+                    if utility > best || (utility == best && k < goal) {
+                        best = utility;
                         goal = k;
                     }
                 }

@@ -8,7 +8,7 @@
 use heapless::Vec;
 
 use crate::grid::Cell;
-use crate::methods::nf::nearest_unknown;
+use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind, goal_step};
 use crate::search::{Bfs, Blocking, INF, PathRule, walk_back};
 use crate::sense::{AgentId, unex};
@@ -40,35 +40,33 @@ impl CuNew {
         self.lambda
     }
 
-    /// `choose(agent, R)`: `bfs` holds the agent's distances; `reserved` are the cells not in R.
+    /// `choose(agent, R)`: searches from the agent only as far as the nearest cells of R;
+    /// `reserved` are the cells not in R.
     fn choose<const CELLS: usize, const AGENTS: usize>(
         &self,
         team: &Team<CELLS, AGENTS>,
         agent: AgentId,
-        bfs: &Bfs<CELLS>,
+        bfs: &mut Bfs<CELLS>,
         reserved: &[Cell],
     ) -> Cell {
         let at = team.position(agent);
-        let in_r = |c: Cell| !reserved.contains(&c);
-        let Some((first, min, count)) = nearest_unknown(team, bfs, in_r) else {
+        let map = team.map();
+        let in_r = |c: Cell| map.is_unknown(c) && !reserved.contains(&c);
+        let Some(near) = nearest(map, bfs, at, Blocking::Agents, in_r) else {
             return at;
         };
-        if count == 1 {
-            return first;
+        if near.count == 1 {
+            return near.first;
         }
         let dims = team.dims();
         let dist = bfs.dist();
         let range = team.view_range();
-        let nearest = || {
-            team.map()
-                .unknown_cells()
-                .filter(move |&c| dist[c.index()] == min && in_r(c))
-        };
+        let nearest = || bfs.reached(near.level.clone()).filter(|&c| in_r(c));
         let mnm = |k: Cell| -> u32 { team.active_positions().map(|p| dims.manhattan(k, p)).sum() };
         let jgr = |k: Cell| -> u32 {
             let mut sum = 0;
             walk_back(&dims, dist, k, PathRule::Snew, |x| {
-                sum += unex(team.map(), x, range)
+                sum += unex(map, x, range)
             });
             sum
         };
@@ -78,11 +76,13 @@ impl CuNew {
             max_jgr = max_jgr.max(jgr(k));
         }
         let norm = |v: u32, max: u32| if max == 0 { 0.0 } else { v as f64 / max as f64 };
+        // The first cell in row-major order with a score strictly greater than every earlier
+        // one: the greatest score, ties to the smallest cell (scores are never below 0).
         let mut best = -1.0;
-        let mut goal = first;
+        let mut goal = near.first;
         for k in nearest() {
             let score = norm(mnm(k), max_mnm) + self.lambda * norm(jgr(k), max_jgr);
-            if score > best {
+            if score > best || (score == best && k < goal) {
                 best = score;
                 goal = k;
             }
@@ -118,7 +118,6 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
                 continue;
             }
             let at = team.position(i);
-            bfs.run(team.map(), at, Blocking::Agents, None);
             let goal = self.choose(team, i, bfs, &reserved);
             team.set_goal(i, goal);
             if goal != at && distinct && !reserved.contains(&goal) {

@@ -4,6 +4,7 @@
 //! not blocking (the first unknown cell if none is reachable). Path: rule NSWE.
 
 use crate::grid::Cell;
+use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind, goal_step};
 use crate::search::{Bfs, Blocking, PathRule};
 use crate::sense::AgentId;
@@ -19,23 +20,25 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for FloodFil
     }
 
     fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, _initial: bool) {
-        let Some(first_unknown) = team.map().unknown_cells().next() else {
+        if team.map().unknown_count() == 0 {
             return;
-        };
+        }
         for i in 0..team.len() {
             if !team.is_active(i) {
                 continue;
             }
-            bfs.run(team.map(), team.position(i), Blocking::NoAgents, None);
-            let dist = bfs.dist();
-            let mut goal = first_unknown;
-            let mut best = dist[first_unknown.index()];
-            for c in team.map().unknown_cells() {
-                if dist[c.index()] < best {
-                    best = dist[c.index()];
-                    goal = c;
-                }
-            }
+            let map = team.map();
+            // The first unknown cell in row-major order at the smallest distance; the first
+            // unknown cell of all if none is reachable.
+            let goal = match nearest(map, bfs, team.position(i), Blocking::NoAgents, |c| {
+                map.is_unknown(c)
+            }) {
+                Some(n) => n.first,
+                None => match map.unknown_cells().next() {
+                    Some(c) => c,
+                    None => continue,
+                },
+            };
             team.set_goal(i, goal);
         }
     }

@@ -3,9 +3,12 @@
 //! Each agent in order keeps its goal, or takes the first unknown cell (row-major) at the
 //! smallest finite distance. Path: rule LEX.
 
+use core::ops::Range;
+
 use crate::grid::Cell;
+use crate::map::KnownMap;
 use crate::methods::{Method, MethodKind, goal_step};
-use crate::search::{Bfs, Blocking, INF, PathRule};
+use crate::search::{Bfs, Blocking, PathRule};
 use crate::sense::AgentId;
 use crate::team::Team;
 
@@ -13,27 +16,42 @@ use crate::team::Team;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Nf;
 
-/// The first unknown cell in row-major order at the smallest finite distance of the last
-/// search in `bfs`, accepted by `allowed`.
-pub(crate) fn nearest_unknown<const CELLS: usize, const AGENTS: usize>(
-    team: &Team<CELLS, AGENTS>,
-    bfs: &Bfs<CELLS>,
-    mut allowed: impl FnMut(Cell) -> bool,
-) -> Option<(Cell, u16, usize)> {
-    let dist = bfs.dist();
-    let mut best: Option<(Cell, u16, usize)> = None;
-    for c in team.map().unknown_cells() {
-        let d = dist[c.index()];
-        if d == INF || !allowed(c) {
-            continue;
-        }
-        match &mut best {
-            Some((_, bd, n)) if d == *bd => *n += 1,
-            Some((_, bd, _)) if d > *bd => {}
-            _ => best = Some((c, d, 1)),
+/// The nearest cells that `accept` takes, as [`nearest`] finds them.
+#[derive(Clone, Debug)]
+pub(crate) struct Nearest {
+    /// The first of them in row-major order.
+    pub first: Cell,
+    /// How many there are.
+    pub count: usize,
+    /// Where the cells at their distance are in the search's [`Bfs::reached`] order.
+    pub level: Range<usize>,
+}
+
+/// Searches from `at` (on the planning grid per `blocking`) only as far as the smallest finite
+/// distance of a cell that `accept` takes; `bfs` then holds the distances up to it. The same
+/// cells, first and count as scanning every cell of the map in row-major order after a full
+/// search, since every cell at that distance has been reached.
+pub(crate) fn nearest<const CELLS: usize>(
+    map: &KnownMap<CELLS>,
+    bfs: &mut Bfs<CELLS>,
+    at: Cell,
+    blocking: Blocking,
+    accept: impl Fn(Cell) -> bool,
+) -> Option<Nearest> {
+    let (_, level) = bfs.run_nearest(map, at, blocking, &accept)?;
+    let mut first: Option<Cell> = None;
+    let mut count = 0;
+    for c in bfs.reached(level.clone()).filter(|&c| accept(c)) {
+        count += 1;
+        if first.is_none_or(|f| c < f) {
+            first = Some(c);
         }
     }
-    best
+    first.map(|first| Nearest {
+        first,
+        count,
+        level,
+    })
 }
 
 impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Nf {
@@ -50,8 +68,9 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Nf {
                 continue;
             }
             let at = team.position(i);
-            bfs.run(team.map(), at, Blocking::Agents, None);
-            let goal = nearest_unknown(team, bfs, |_| true).map_or(at, |(c, _, _)| c);
+            let map = team.map();
+            let goal = nearest(map, bfs, at, Blocking::Agents, |c| map.is_unknown(c))
+                .map_or(at, |n| n.first);
             team.set_goal(i, goal);
         }
     }
