@@ -97,17 +97,19 @@ impl Dims {
 
     /// Row of a cell.
     pub const fn row(&self, c: Cell) -> usize {
-        c.0 as usize / self.cols.get() as usize
+        // 16-bit division: cheaper than a 64-bit one on most targets.
+        (c.0 / self.cols.get()) as usize
     }
 
     /// Column of a cell.
     pub const fn col(&self, c: Cell) -> usize {
-        c.0 as usize % self.cols.get() as usize
+        (c.0 % self.cols.get()) as usize
     }
 
     /// `(row, col)` of a cell.
     pub const fn coords(&self, c: Cell) -> (usize, usize) {
-        (self.row(c), self.col(c))
+        let cols = self.cols.get();
+        ((c.0 / cols) as usize, (c.0 % cols) as usize)
     }
 
     /// The cell `k` steps from `c` in direction `d`, if inside.
@@ -126,7 +128,7 @@ impl Dims {
     pub fn step(&self, c: Cell, d: Dir) -> Option<Cell> {
         let cols = self.cols.get() as usize;
         let i = c.0 as usize;
-        let (row, col) = (i / cols, i % cols);
+        let (row, col) = self.coords(c);
         match d {
             Dir::N if row > 0 => Some(Cell((i - cols) as u16)),
             Dir::S if row + 1 < self.rows as usize => Some(Cell((i + cols) as u16)),

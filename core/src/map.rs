@@ -158,6 +158,23 @@ impl<const CELLS: usize> KnownMap<CELLS> {
         was_unknown
     }
 
+    /// [`learn`](Self::learn) for a caller that knows whether `c` lies on the ring.
+    #[inline]
+    pub(crate) fn learn_on(&mut self, c: Cell, ring: bool, t: Terrain) {
+        let Some(b) = self.cells.get_mut(c.index()) else {
+            return;
+        };
+        let was_unknown = *b & KNOWN == 0;
+        let wall_to_free = *b & WALL != 0 && t == Terrain::Free;
+        *b = (*b & AGENT) | KNOWN | if t == Terrain::Wall { WALL } else { 0 };
+        if was_unknown && !ring {
+            self.unknown_interior -= 1;
+        }
+        if wall_to_free && ring {
+            self.ring_open = true;
+        }
+    }
+
     /// Marks or clears an agent on `c` (a cell outside the capacity is ignored).
     #[inline]
     pub fn set_occupied(&mut self, c: Cell, occupied: bool) {

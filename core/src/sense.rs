@@ -103,21 +103,31 @@ pub fn sense<const CELLS: usize, W: World>(
     if at.index() >= dims.len() {
         return sense_by_offsets(map, world, agent, at, range);
     }
-    let rc = dims.coords(at);
-    map.learn(at, Terrain::Free);
+    let (r, c) = dims.coords(at);
+    let (rows, cols) = (dims.rows() as isize, dims.cols() as isize);
+    let on_ring = |r: isize, c: isize| r == 0 || c == 0 || r + 1 == rows || c + 1 == cols;
+    map.learn_on(at, on_ring(r as isize, c as isize), Terrain::Free);
     for dir in Dir::RAYS {
         let seen = world.look(agent, at, dir, range)?.min(range);
         // The reported free cells while inside the grid, then the wall that ended the ray if
         // it is inside.
-        let (inside, delta) = ray(&dims, rc, dir, range);
+        let (inside, delta) = ray(&dims, (r, c), dir, range);
+        let (dr, dc) = dir.delta();
+        let (dr, dc) = (isize::from(dr), isize::from(dc));
         let free = usize::from(seen).min(inside);
-        let mut i = at.index() as isize;
+        let (mut i, mut ri, mut ci) = (at.index() as isize, r as isize, c as isize);
         for _ in 0..free {
             i += delta;
-            map.learn(Cell(i as u16), Terrain::Free);
+            ri += dr;
+            ci += dc;
+            map.learn_on(Cell(i as u16), on_ring(ri, ci), Terrain::Free);
         }
         if seen < range && usize::from(seen) < inside {
-            map.learn(Cell((i + delta) as u16), Terrain::Wall);
+            map.learn_on(
+                Cell((i + delta) as u16),
+                on_ring(ri + dr, ci + dc),
+                Terrain::Wall,
+            );
         }
     }
     Ok(())
@@ -181,6 +191,35 @@ pub fn unex<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8) -> u3
         return unex_by_offsets(map, x, range);
     }
     let flags = map.flag_slice();
+    let i0 = x.index();
+    if map.ring_closed() && flags.get(i0).is_some_and(|&f| f & WALL == 0) {
+        // `x` is not a wall, so it is not on the ring, which is all wall: every ray meets a
+        // wall before it could leave the grid, and needs no edge checks.
+        let cols = dims.cols();
+        let deltas = [
+            cols.wrapping_neg(),
+            cols,
+            usize::MAX,
+            1,
+            cols.wrapping_neg().wrapping_sub(1),
+            cols.wrapping_neg().wrapping_add(1),
+            cols.wrapping_sub(1),
+            cols.wrapping_add(1),
+        ];
+        let mut count = 0;
+        for delta in deltas {
+            let mut i = i0;
+            for _ in 0..range {
+                i = i.wrapping_add(delta);
+                let f = flags.get(i).copied().unwrap_or(WALL);
+                if f & (WALL | AGENT) != 0 {
+                    break;
+                }
+                count += u32::from(f & KNOWN == 0);
+            }
+        }
+        return count;
+    }
     let at = dims.coords(x);
     let mut count = 0;
     for dir in Dir::RAYS {

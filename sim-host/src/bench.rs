@@ -2,10 +2,15 @@
 //! scenarios against the published code's own time, and agent-steps per second per method.
 //!
 //! These are measurements, not tests: nothing here passes or fails.
+//!
+//! Times are the process's CPU time (`CLOCK_PROCESS_CPUTIME_ID`; the benchmarks run one
+//! exploration at a time), which is the wall time on an idle machine and, unlike wall time,
+//! does not grow when other processes share the cores. Elsewhere than on Unix it is the
+//! wall time.
 
 use std::fmt::Write as _;
 use std::path::Path;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 use mazeswarm_core::methods::Params;
@@ -13,6 +18,41 @@ use mazeswarm_core::{MethodKind, StopReason};
 
 use crate::scenario::Scenario;
 use crate::sim::{FieldType, Maze, MethodSpec, Record, replay, simulate};
+
+/// A clock for the benchmarks: CPU time of this process where available, else wall time.
+#[derive(Clone, Copy, Debug)]
+pub struct Clock(Result<Duration, Instant>);
+
+impl Clock {
+    /// The time now.
+    pub fn now() -> Clock {
+        Clock(process_cpu_time().ok_or_else(Instant::now))
+    }
+
+    /// Time since `self`, in seconds.
+    pub fn secs(&self) -> f64 {
+        match self.0 {
+            Ok(t0) => process_cpu_time().map_or(0.0, |t| t.saturating_sub(t0).as_secs_f64()),
+            Err(t0) => t0.elapsed().as_secs_f64(),
+        }
+    }
+}
+
+#[cfg(unix)]
+fn process_cpu_time() -> Option<Duration> {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; the call only writes it.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    (rc == 0).then(|| Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32))
+}
+
+#[cfg(not(unix))]
+fn process_cpu_time() -> Option<Duration> {
+    None
+}
 
 /// One golden file's timing.
 #[derive(Clone, Debug)]
@@ -44,14 +84,14 @@ pub fn time_goldens(dir: &Path, repeats: u32) -> anyhow::Result<Vec<GoldenTiming
             .and_then(|e| e.get("reference_wall_s"))
             .and_then(|v| v.as_f64())
             .unwrap_or(f64::NAN);
-        let t = Instant::now();
+        let t = Clock::now();
         for _ in 0..repeats.max(1) {
             replay(&s).with_context(|| f.display().to_string())?;
         }
         out.push(GoldenTiming {
             name: s.name.clone(),
             method: s.method,
-            ours_s: t.elapsed().as_secs_f64() / f64::from(repeats.max(1)),
+            ours_s: t.secs() / f64::from(repeats.max(1)),
             reference_s,
         });
     }
@@ -79,9 +119,9 @@ fn time_runs(
         let (maze, starts) = Maze::generate(size, p, agents, seed_base + u64::from(run))
             .with_context(|| format!("size {size} p {p} agents {agents}"))?;
         t.cells = maze.rows * maze.cols;
-        let start = Instant::now();
+        let start = Clock::now();
         let r = simulate(&maze, &starts, spec, Record::default())?;
-        t.secs += start.elapsed().as_secs_f64();
+        t.secs += start.secs();
         t.steps += u64::from(r.rounds) * agents as u64;
     }
     Ok(t)

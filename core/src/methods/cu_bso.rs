@@ -101,26 +101,35 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuBso<CE
         let n = team.len();
         fill_table(team, bfs, &mut self.table);
         let table = &self.table[..n];
-        // One pass over the unknown cells in row-major order. For each cell, P of every
-        // active agent is its rank among the agents' costs (how many are strictly closer),
-        // O(A log A) per cell; each agent keeps its running minimum of P, how many cells
-        // reach it, the first of them, and the first with the smallest finite cost.
+        // One pass over the unknown cells in row-major order. Each agent keeps its running
+        // minimum of P, how many cells reach it, the first of them, and the first with the
+        // smallest finite cost; a cell whose P for an agent exceeds that agent's minimum
+        // changes nothing for it. P of an agent is 0 where its cost is the cell's smallest;
+        // elsewhere it is at least 1, and it is counted (O(A)) only for an agent whose
+        // minimum is still above 0, which after the first few cells is rarely any.
         let mut best: Vec<Best, AGENTS> = (0..n).map(|_| Best::default()).collect();
-        let mut costs: Vec<(u16, u16), AGENTS> = Vec::new();
+        let active: Vec<u16, AGENTS> = team.active_agents().map(|k| k as u16).collect();
+        let mut costs: Vec<u16, AGENTS> = Vec::new();
         for c in team.map().unknown_cells() {
             let j = c.index();
             costs.clear();
-            for k in team.active_agents() {
+            for &k in &active {
                 // At most AGENTS entries: the push cannot fail.
-                let _ = costs.push((table[k][j], k as u16));
+                let _ = costs.push(table[usize::from(k)][j]);
             }
-            costs.sort_unstable();
-            let mut rank = 0;
-            for (pos, &(cost, k)) in costs.iter().enumerate() {
-                if pos > 0 && costs[pos - 1].0 < cost {
-                    rank = pos;
+            let Some(&min) = costs.iter().min() else {
+                continue;
+            };
+            for (&k, &cost) in active.iter().zip(&costs) {
+                let Some(b) = best.get_mut(usize::from(k)) else {
+                    continue;
+                };
+                if cost == min {
+                    b.see(0, cost, c);
+                } else if b.min_p > 0 {
+                    let p = costs.iter().filter(|&&o| o < cost).count();
+                    b.see(p, cost, c);
                 }
-                best[usize::from(k)].see(rank, cost, c);
             }
         }
         for i in 0..n {

@@ -62,7 +62,22 @@ impl CuNew {
         let dist = bfs.dist();
         let range = team.view_range();
         let nearest = || bfs.reached(near.level.clone()).filter(|&c| in_r(c));
-        let mnm = |k: Cell| -> u32 { team.active_positions().map(|p| dims.manhattan(k, p)).sum() };
+        // The team's coordinates, once: Manhattan distances without a division per agent.
+        let team_rc: Vec<(u16, u16), AGENTS> = team
+            .active_positions()
+            .map(|p| {
+                let (r, c) = dims.coords(p);
+                (r as u16, c as u16)
+            })
+            .collect();
+        let mnm = |k: Cell| -> u32 {
+            let (r, c) = dims.coords(k);
+            let (r, c) = (r as u16, c as u16);
+            team_rc
+                .iter()
+                .map(|&(pr, pc)| u32::from(r.abs_diff(pr)) + u32::from(c.abs_diff(pc)))
+                .sum()
+        };
         let jgr = |k: Cell| -> u32 {
             let mut sum = 0;
             walk_back(&dims, dist, k, PathRule::Snew, |x| {
@@ -70,18 +85,26 @@ impl CuNew {
             });
             sum
         };
+        // Both terms of the first few candidates are kept for the second pass.
+        const KEPT: usize = 6;
+        let mut kept = [(0u32, 0u32); KEPT];
         let (mut max_mnm, mut max_jgr) = (0u32, 0u32);
-        for k in nearest() {
-            max_mnm = max_mnm.max(mnm(k));
-            max_jgr = max_jgr.max(jgr(k));
+        for (n, k) in nearest().enumerate() {
+            let terms = (mnm(k), jgr(k));
+            if let Some(slot) = kept.get_mut(n) {
+                *slot = terms;
+            }
+            max_mnm = max_mnm.max(terms.0);
+            max_jgr = max_jgr.max(terms.1);
         }
         let norm = |v: u32, max: u32| if max == 0 { 0.0 } else { v as f64 / max as f64 };
         // The first cell in row-major order with a score strictly greater than every earlier
         // one: the greatest score, ties to the smallest cell (scores are never below 0).
         let mut best = -1.0;
         let mut goal = near.first;
-        for k in nearest() {
-            let score = norm(mnm(k), max_mnm) + self.lambda * norm(jgr(k), max_jgr);
+        for (n, k) in nearest().enumerate() {
+            let (m, j) = kept.get(n).copied().unwrap_or_else(|| (mnm(k), jgr(k)));
+            let score = norm(m, max_mnm) + self.lambda * norm(j, max_jgr);
             if score > best || (score == best && k < goal) {
                 best = score;
                 goal = k;

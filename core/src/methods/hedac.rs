@@ -118,6 +118,15 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
 
     /// Recomputes the field from the team's map (what `begin_round` does).
     pub fn compute<const AGENTS: usize>(&mut self, team: &Team<CELLS, AGENTS>) {
+        self.compute_with(team, true);
+    }
+
+    /// [`compute`](Self::compute); with `settle`, the sweeps stop early once one changes no
+    /// cell, which leaves the same field: from a sweep that reproduces its input exactly, every
+    /// further sweep does too (the same arithmetic on the same numbers), so only the last one,
+    /// which also keeps the blocked cells, remains to be done. From `u = 0` the f64 field of a
+    /// 15x15 maze settles after some 30 to 60 of the 100 sweeps.
+    fn compute_with<const AGENTS: usize>(&mut self, team: &Team<CELLS, AGENTS>, settle: bool) {
         let map = team.map();
         let dims = map.dims();
         let n = dims.len();
@@ -128,13 +137,19 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
             self.open[i] = map.is_passable(c, true);
             self.source[i] = if map.is_unknown(c) { s } else { T::ZERO };
         }
-        for c in dims.cells() {
-            let open_neighbours = Dir::SNEW
-                .into_iter()
-                .filter_map(|d| dims.step(c, d))
-                .filter(|y| self.open[y.index()])
-                .count();
-            self.den[c.index()] = T::from_f64(open_neighbours as f64 + self.alpha);
+        let open = &self.open;
+        let is_open = |i: usize| open.get(i).copied().unwrap_or(false);
+        for r in 0..rows {
+            for c in 0..cols {
+                let i = r * cols + c;
+                let open_neighbours = usize::from(r + 1 < rows && is_open(i + cols))
+                    + usize::from(r > 0 && is_open(i.wrapping_sub(cols)))
+                    + usize::from(c + 1 < cols && is_open(i + 1))
+                    + usize::from(c > 0 && is_open(i.wrapping_sub(1)));
+                if let Some(d) = self.den.get_mut(i) {
+                    *d = T::from_f64(open_neighbours as f64 + self.alpha);
+                }
+            }
         }
         self.a[..n].fill(T::ZERO);
         self.b[..n].fill(T::ZERO);
@@ -142,39 +157,39 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
         if rows < 3 || cols < 3 {
             return;
         }
-        for it in 0..self.iterations {
+        let mut it = 0;
+        while it < self.iterations {
             let last = it + 1 == self.iterations;
-            if self.u_in_a {
-                sweep(
-                    &self.a[..n],
-                    &mut self.b[..n],
-                    &self.source,
-                    &self.den,
-                    &self.open,
-                    rows,
-                    cols,
-                    last,
-                );
+            let (src, dst) = if self.u_in_a {
+                (&self.a[..n], &mut self.b[..n])
             } else {
-                sweep(
-                    &self.b[..n],
-                    &mut self.a[..n],
-                    &self.source,
-                    &self.den,
-                    &self.open,
-                    rows,
-                    cols,
-                    last,
-                );
-            }
+                (&self.b[..n], &mut self.a[..n])
+            };
+            let changed = sweep(
+                src,
+                dst,
+                &self.source,
+                &self.den,
+                &self.open,
+                rows,
+                cols,
+                last,
+            );
             self.u_in_a = !self.u_in_a;
+            it = if settle && !changed && !last {
+                // Settled: skip to the last sweep.
+                self.iterations - 1
+            } else {
+                it + 1
+            };
         }
     }
 }
 
 /// One Jacobi sweep over the interior: `dst = (W + E + N + S + source) / den`, summed in the
 /// published order. Intermediate sweeps keep only open cells (a blocked cell never feeds a
-/// neighbour); the last one keeps every cell, since a cell vacated during the round is read.
+/// neighbour) and skip the blocked ones' arithmetic; the last one keeps every cell, since a
+/// cell vacated during the round is read. Returns whether any cell it computed changed.
 #[allow(
     clippy::too_many_arguments,
     reason = "one hot loop over the field's parts"
@@ -189,7 +204,8 @@ fn sweep<T: FieldNum>(
     rows: usize,
     cols: usize,
     last: bool,
-) {
+) -> bool {
+    let mut changed = false;
     for r in 1..rows - 1 {
         let base = r * cols;
         let up = &src[base - cols..base];
@@ -200,11 +216,17 @@ fn sweep<T: FieldNum>(
         let d = &den[base..base + cols];
         let o = &open[base..base + cols];
         for c in 1..cols - 1 {
-            let sum = mid[c - 1].add(mid[c + 1]).add(up[c]).add(down[c]);
-            let u = sum.add(s[c]).div(d[c]);
-            out[c] = if last || o[c] { u } else { T::ZERO };
+            if last || o[c] {
+                let sum = mid[c - 1].add(mid[c + 1]).add(up[c]).add(down[c]);
+                let u = sum.add(s[c]).div(d[c]);
+                changed |= u != mid[c];
+                out[c] = u;
+            } else {
+                out[c] = T::ZERO;
+            }
         }
     }
+    changed
 }
 
 impl<T: FieldNum, const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS>
@@ -271,6 +293,52 @@ mod tests {
         team.map.set_occupied(d.cell(3, 2).unwrap(), false);
         let step = Method::<64, 2>::next_cell(&mut h, &team, 0, &mut Bfs::new());
         assert_eq!(step.map(|c| d.coords(c)), Some((3, 2)));
+    }
+
+    #[test]
+    fn a_settled_field_is_the_field_of_every_sweep() {
+        use crate::{Config, Explorer, maze};
+        use rand_core::SeedableRng;
+        for seed in 0..12u64 {
+            let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+            let p = [0.85, 0.15, 0.5][seed as usize % 3];
+            let side = [9, 15, 21][seed as usize % 3];
+            let mut world: crate::grid::Grid<441> =
+                maze::generate(side, side, p, &mut rng).unwrap();
+            let mut starts = heapless::Vec::<_, 4>::new();
+            maze::place_agents(&world, 1 + seed as usize % 4, &mut rng, &mut starts).unwrap();
+            let mut ex: Explorer<441, 4, Hedac<f64, 441>> =
+                Explorer::new(&world, &starts, Hedac::new(10.0, 100), Config::default()).unwrap();
+            let mut settled = 0;
+            for _ in 0..60 {
+                for iterations in [0, 1, 2, 40, 100, 250] {
+                    let mut fast: Hedac<f64, 441> = Hedac::new(10.0, iterations);
+                    let mut full: Hedac<f64, 441> = Hedac::new(10.0, iterations);
+                    fast.compute_with(ex.team(), true);
+                    full.compute_with(ex.team(), false);
+                    assert_eq!(
+                        fast.field(),
+                        full.field(),
+                        "seed {seed}, {iterations} sweeps"
+                    );
+                    let mut f32s: Hedac<f32, 441> = Hedac::new(10.0, iterations);
+                    let mut f32f: Hedac<f32, 441> = Hedac::new(10.0, iterations);
+                    f32s.compute_with(ex.team(), true);
+                    f32f.compute_with(ex.team(), false);
+                    assert_eq!(f32s.field(), f32f.field());
+                    let mut fxs: Hedac<I16F16, 441> = Hedac::new(10.0, iterations);
+                    let mut fxf: Hedac<I16F16, 441> = Hedac::new(10.0, iterations);
+                    fxs.compute_with(ex.team(), true);
+                    fxf.compute_with(ex.team(), false);
+                    assert_eq!(fxs.field(), fxf.field());
+                }
+                settled += 1;
+                if ex.step_round(&mut world).unwrap().is_some() {
+                    break;
+                }
+            }
+            assert!(settled > 1);
+        }
     }
 
     #[test]
