@@ -225,9 +225,20 @@ impl Dir {
 
     /// The direction that leads from `from` to its orthogonal neighbour `to`.
     pub fn between(dims: &Dims, from: Cell, to: Cell) -> Option<Dir> {
-        Dir::SNEW
-            .into_iter()
-            .find(|&d| dims.step(from, d) == Some(to))
+        // Only one direction can lead there: guess it from the indices, then check it.
+        let (f, t, cols) = (from.index(), to.index(), dims.cols());
+        let dir = if t == f + cols {
+            Dir::S
+        } else if t + cols == f {
+            Dir::N
+        } else if t == f + 1 {
+            Dir::E
+        } else if t + 1 == f {
+            Dir::W
+        } else {
+            return None;
+        };
+        (dims.step(from, dir) == Some(to)).then_some(dir)
     }
 }
 

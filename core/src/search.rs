@@ -173,14 +173,24 @@ fn search<const CELLS: usize>(
 /// The neighbour of `cur` one step closer to the start, by `rule`.
 #[inline]
 pub fn step_back(dims: &Dims, dist: &[u16], cur: Cell, rule: PathRule) -> Option<Cell> {
-    let d = dist[cur.index()];
+    let d = *dist.get(cur.index())?;
     if d == 0 || d == INF {
         return None;
     }
+    // One division for the cell's row and column, then the neighbours by index.
+    let (r, c) = dims.coords(cur);
+    let (i, cols) = (cur.index(), dims.cols());
     rule.order()
         .into_iter()
-        .filter_map(|dir| dims.step(cur, dir))
-        .find(|n| dist[n.index()] == d - 1)
+        .filter_map(|dir| match dir {
+            Dir::N if r > 0 => Some(i - cols),
+            Dir::S if r + 1 < dims.rows() => Some(i + cols),
+            Dir::W if c > 0 => Some(i - 1),
+            Dir::E if c + 1 < cols => Some(i + 1),
+            _ => None,
+        })
+        .find(|&n| dist.get(n) == Some(&(d - 1)))
+        .map(|n| Cell(n as u16))
 }
 
 /// The cells one step closer to the start than `cur`, in S, N, E, W order.
