@@ -188,8 +188,9 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
 
 /// One Jacobi sweep over the interior: `dst = (W + E + N + S + source) / den`, summed in the
 /// published order. Intermediate sweeps keep only open cells (a blocked cell never feeds a
-/// neighbour) and skip the blocked ones' arithmetic; the last one keeps every cell, since a
-/// cell vacated during the round is read. Returns whether any cell it computed changed.
+/// neighbour); the last one keeps every cell, since a cell vacated during the round is read.
+/// Returns whether any cell changed (a blocked cell is 0 before and after an intermediate
+/// sweep).
 #[allow(
     clippy::too_many_arguments,
     reason = "one hot loop over the field's parts"
@@ -216,14 +217,13 @@ fn sweep<T: FieldNum>(
         let d = &den[base..base + cols];
         let o = &open[base..base + cols];
         for c in 1..cols - 1 {
-            if last || o[c] {
-                let sum = mid[c - 1].add(mid[c + 1]).add(up[c]).add(down[c]);
-                let u = sum.add(s[c]).div(d[c]);
-                changed |= u != mid[c];
-                out[c] = u;
-            } else {
-                out[c] = T::ZERO;
-            }
+            // Branch-free, as before: every cell's arithmetic, the blocked ones' dropped.
+            let sum = mid[c - 1].add(mid[c + 1]).add(up[c]).add(down[c]);
+            let u = sum.add(s[c]).div(d[c]);
+            let keep = last || o[c];
+            let v = if keep { u } else { T::ZERO };
+            changed |= v != mid[c];
+            out[c] = v;
         }
     }
     changed
