@@ -97,17 +97,19 @@ impl Dims {
 
     /// Row of a cell.
     pub const fn row(&self, c: Cell) -> usize {
-        c.0 as usize / self.cols.get() as usize
+        // 16-bit division: cheaper than a 64-bit one on most targets.
+        (c.0 / self.cols.get()) as usize
     }
 
     /// Column of a cell.
     pub const fn col(&self, c: Cell) -> usize {
-        c.0 as usize % self.cols.get() as usize
+        (c.0 % self.cols.get()) as usize
     }
 
     /// `(row, col)` of a cell.
     pub const fn coords(&self, c: Cell) -> (usize, usize) {
-        (self.row(c), self.col(c))
+        let cols = self.cols.get();
+        ((c.0 / cols) as usize, (c.0 % cols) as usize)
     }
 
     /// The cell `k` steps from `c` in direction `d`, if inside.
@@ -126,7 +128,7 @@ impl Dims {
     pub fn step(&self, c: Cell, d: Dir) -> Option<Cell> {
         let cols = self.cols.get() as usize;
         let i = c.0 as usize;
-        let (row, col) = (i / cols, i % cols);
+        let (row, col) = self.coords(c);
         match d {
             Dir::N if row > 0 => Some(Cell((i - cols) as u16)),
             Dir::S if row + 1 < self.rows as usize => Some(Cell((i + cols) as u16)),
@@ -223,9 +225,20 @@ impl Dir {
 
     /// The direction that leads from `from` to its orthogonal neighbour `to`.
     pub fn between(dims: &Dims, from: Cell, to: Cell) -> Option<Dir> {
-        Dir::SNEW
-            .into_iter()
-            .find(|&d| dims.step(from, d) == Some(to))
+        // Only one direction can lead there: guess it from the indices, then check it.
+        let (f, t, cols) = (from.index(), to.index(), dims.cols());
+        let dir = if t == f + cols {
+            Dir::S
+        } else if t + cols == f {
+            Dir::N
+        } else if t == f + 1 {
+            Dir::E
+        } else if t + 1 == f {
+            Dir::W
+        } else {
+            return None;
+        };
+        (dims.step(from, dir) == Some(to)).then_some(dir)
     }
 }
 

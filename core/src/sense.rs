@@ -6,7 +6,7 @@
 use core::convert::Infallible;
 
 use crate::grid::{Cell, Dims, Dir, Grid, Terrain};
-use crate::map::KnownMap;
+use crate::map::{AGENT, KNOWN, KnownMap, WALL};
 
 /// Index of an agent in the team's fixed order.
 pub type AgentId = usize;
@@ -66,12 +66,25 @@ impl<W: World + ?Sized> World for &mut W {
 /// Free cells along a ray of the true grid, as [`World::look`] reports them.
 pub fn free_run<const CELLS: usize>(grid: &Grid<CELLS>, from: Cell, dir: Dir, range: u8) -> u8 {
     let dims = grid.dims();
-    let mut n = 0;
-    while n < range {
-        match dims.offset(from, dir, n as usize + 1) {
-            Some(c) if grid.terrain(c) == Terrain::Free => n += 1,
-            _ => break,
+    if from.index() >= dims.len() {
+        let mut n = 0;
+        while n < range {
+            match dims.offset(from, dir, n as usize + 1) {
+                Some(c) if grid.terrain(c) == Terrain::Free => n += 1,
+                _ => break,
+            }
         }
+        return n;
+    }
+    let (inside, delta) = ray(&dims, dims.coords(from), dir, range);
+    let mut i = from.index() as isize;
+    let mut n = 0;
+    for _ in 0..inside {
+        i += delta;
+        if !grid.is_free(Cell(i as u16)) {
+            break;
+        }
+        n += 1;
     }
     n
 }
@@ -80,6 +93,48 @@ pub fn free_run<const CELLS: usize>(grid: &Grid<CELLS>, from: Cell, dir: Dir, ra
 /// the reported free cells, then the wall that ended the ray if it is inside the grid.
 /// A reading larger than the range, or past the edge, is clipped.
 pub fn sense<const CELLS: usize, W: World>(
+    map: &mut KnownMap<CELLS>,
+    world: &mut W,
+    agent: AgentId,
+    at: Cell,
+    range: u8,
+) -> Result<(), W::Error> {
+    let dims = map.dims();
+    if at.index() >= dims.len() {
+        return sense_by_offsets(map, world, agent, at, range);
+    }
+    let (r, c) = dims.coords(at);
+    let (rows, cols) = (dims.rows() as isize, dims.cols() as isize);
+    let on_ring = |r: isize, c: isize| r == 0 || c == 0 || r + 1 == rows || c + 1 == cols;
+    map.learn_on(at, on_ring(r as isize, c as isize), Terrain::Free);
+    for dir in Dir::RAYS {
+        let seen = world.look(agent, at, dir, range)?.min(range);
+        // The reported free cells while inside the grid, then the wall that ended the ray if
+        // it is inside.
+        let (inside, delta) = ray(&dims, (r, c), dir, range);
+        let (dr, dc) = dir.delta();
+        let (dr, dc) = (isize::from(dr), isize::from(dc));
+        let free = usize::from(seen).min(inside);
+        let (mut i, mut ri, mut ci) = (at.index() as isize, r as isize, c as isize);
+        for _ in 0..free {
+            i += delta;
+            ri += dr;
+            ci += dc;
+            map.learn_on(Cell(i as u16), on_ring(ri, ci), Terrain::Free);
+        }
+        if seen < range && usize::from(seen) < inside {
+            map.learn_on(
+                Cell((i + delta) as u16),
+                on_ring(ri + dr, ci + dc),
+                Terrain::Wall,
+            );
+        }
+    }
+    Ok(())
+}
+
+/// [`sense`] step by step with [`Dims::offset`] (for a cell outside the map).
+fn sense_by_offsets<const CELLS: usize, W: World>(
     map: &mut KnownMap<CELLS>,
     world: &mut W,
     agent: AgentId,
@@ -109,9 +164,83 @@ pub fn sense<const CELLS: usize, W: World>(
     Ok(())
 }
 
+/// How many steps `k = 1, 2, ...` along `dir` from `(r, c)` stay inside a `rows x cols`
+/// grid, at most `range`; and the index offset of one step.
+#[inline]
+fn ray(dims: &Dims, (r, c): (usize, usize), dir: Dir, range: u8) -> (usize, isize) {
+    let (dr, dc) = dir.delta();
+    let mut k = usize::from(range);
+    match dr {
+        -1 => k = k.min(r),
+        1 => k = k.min(dims.rows().saturating_sub(r + 1)),
+        _ => {}
+    }
+    match dc {
+        -1 => k = k.min(c),
+        1 => k = k.min(dims.cols().saturating_sub(c + 1)),
+        _ => {}
+    }
+    (k, isize::from(dr) * dims.cols() as isize + isize::from(dc))
+}
+
 /// `Unex(x)`: unknown cells the eight rays reach from `x` on the known map, steps `1..=range`
 /// inside the grid; a ray ends (without counting) at a known wall or an agent's cell.
 pub fn unex<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8) -> u32 {
+    let dims: Dims = map.dims();
+    if x.index() >= dims.len() {
+        return unex_by_offsets(map, x, range);
+    }
+    let flags = map.flag_slice();
+    let i0 = x.index();
+    if map.ring_closed() && flags.get(i0).is_some_and(|&f| f & WALL == 0) {
+        // `x` is not a wall, so it is not on the ring, which is all wall: every ray meets a
+        // wall before it could leave the grid, and needs no edge checks.
+        let cols = dims.cols();
+        let deltas = [
+            cols.wrapping_neg(),
+            cols,
+            usize::MAX,
+            1,
+            cols.wrapping_neg().wrapping_sub(1),
+            cols.wrapping_neg().wrapping_add(1),
+            cols.wrapping_sub(1),
+            cols.wrapping_add(1),
+        ];
+        let mut count = 0;
+        for delta in deltas {
+            let mut i = i0;
+            for _ in 0..range {
+                i = i.wrapping_add(delta);
+                let f = flags.get(i).copied().unwrap_or(WALL);
+                if f & (WALL | AGENT) != 0 {
+                    break;
+                }
+                count += u32::from(f & KNOWN == 0);
+            }
+        }
+        return count;
+    }
+    let at = dims.coords(x);
+    let mut count = 0;
+    for dir in Dir::RAYS {
+        let (steps, delta) = ray(&dims, at, dir, range);
+        let mut i = x.index() as isize;
+        for _ in 0..steps {
+            i += delta;
+            let f = flags.get(i as usize).copied().unwrap_or(WALL);
+            if f & (WALL | AGENT) != 0 {
+                break;
+            }
+            if f & KNOWN == 0 {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+/// [`unex`] step by step with [`Dims::offset`] (for a cell outside the map).
+fn unex_by_offsets<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8) -> u32 {
     let dims: Dims = map.dims();
     let mut count = 0;
     for dir in Dir::RAYS {
