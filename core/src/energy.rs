@@ -27,7 +27,7 @@ use crate::grid::{Cell, Dims, Dir};
 use crate::sense::AgentId;
 
 /// Joules per unit of each activity.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub struct EnergyModel {
     /// Driving one cell.
@@ -99,7 +99,7 @@ impl Default for EnergyModel {
 }
 
 /// What a team did over a run: the units an [`EnergyModel`] prices.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Activity {
     /// Cells driven (the cost).
     pub moves: u64,

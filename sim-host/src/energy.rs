@@ -9,57 +9,26 @@ use std::str::FromStr;
 use mazeswarm_core::energy::EnergyModel;
 use serde::{Deserialize, Serialize};
 
-/// Joules per move, turn, idle round and radio byte.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Prices {
-    /// Driving one cell.
-    pub move_j: f64,
-    /// A 90 degree turn.
-    pub turn90_j: f64,
-    /// A 180 degree turn.
-    pub turn180_j: f64,
-    /// One round of an active robot standing still.
-    pub idle_j: f64,
-    /// One radio byte sent.
-    pub tx_byte_j: f64,
-    /// One radio byte received.
-    pub rx_byte_j: f64,
-}
-
-impl Default for Prices {
-    fn default() -> Self {
-        let m = EnergyModel::default();
-        Prices {
-            move_j: m.move_j,
-            turn90_j: m.turn90_j,
-            turn180_j: m.turn180_j,
-            idle_j: m.idle_j,
-            tx_byte_j: m.tx_byte_j,
-            rx_byte_j: m.rx_byte_j,
-        }
-    }
-}
+/// Core's [`EnergyModel`] as the command line and `sweep.json` carry it (`sweep.json` holds
+/// its six fields; `--energy` parses the `KEY=J,...` form).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Prices(pub EnergyModel);
 
 impl Prices {
     /// Core's model with these prices.
     pub fn model(&self) -> EnergyModel {
-        EnergyModel::new(
-            self.move_j,
-            self.turn90_j,
-            self.turn180_j,
-            self.idle_j,
-            self.tx_byte_j,
-            self.rx_byte_j,
-        )
+        self.0
     }
 }
 
 impl fmt::Display for Prices {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let m = &self.0;
         write!(
             f,
             "move={},turn90={},turn180={},idle={},tx={},rx={}",
-            self.move_j, self.turn90_j, self.turn180_j, self.idle_j, self.tx_byte_j, self.rx_byte_j
+            m.move_j, m.turn90_j, m.turn180_j, m.idle_j, m.tx_byte_j, m.rx_byte_j
         )
     }
 }
@@ -85,13 +54,14 @@ impl FromStr for Prices {
             if !v.is_finite() || v < 0.0 {
                 return Err(format!("{k}: {v} must be a finite number >= 0"));
             }
+            let m = &mut p.0;
             let slot = match k.trim() {
-                "move" => &mut p.move_j,
-                "turn90" => &mut p.turn90_j,
-                "turn180" => &mut p.turn180_j,
-                "idle" => &mut p.idle_j,
-                "tx" => &mut p.tx_byte_j,
-                "rx" => &mut p.rx_byte_j,
+                "move" => &mut m.move_j,
+                "turn90" => &mut m.turn90_j,
+                "turn180" => &mut m.turn180_j,
+                "idle" => &mut m.idle_j,
+                "tx" => &mut m.tx_byte_j,
+                "rx" => &mut m.rx_byte_j,
                 other => {
                     return Err(format!(
                         "unknown key {other:?} (move, turn90, turn180, idle, tx, rx)"
@@ -111,9 +81,9 @@ mod tests {
     #[test]
     fn parses_keys_and_keeps_the_rest() {
         let p: Prices = "move=1, idle=0".parse().unwrap();
-        assert_eq!(p.move_j, 1.0);
-        assert_eq!(p.idle_j, 0.0);
-        assert_eq!(p.turn90_j, Prices::default().turn90_j);
+        assert_eq!(p.0.move_j, 1.0);
+        assert_eq!(p.0.idle_j, 0.0);
+        assert_eq!(p.0.turn90_j, Prices::default().0.turn90_j);
         assert_eq!("default".parse::<Prices>().unwrap(), Prices::default());
         let round: Prices = p.to_string().parse().unwrap();
         assert_eq!(round, p);

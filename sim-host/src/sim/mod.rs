@@ -228,7 +228,7 @@ pub struct RunResult {
     /// Checksum of the whole trace (core's `TraceHash`), as the firmware reports it.
     pub trace_checksum: String,
     /// What the robots did: the units of the energy figure.
-    #[serde(flatten, with = "ActivityDef")]
+    #[serde(flatten)]
     pub activity: Activity,
     /// The energy of `activity` under the default model (`EnergyModel::TURTLEBOT3_BURGER`;
     /// [`RunResult::priced`] re-prices it), joules.
@@ -246,18 +246,6 @@ pub struct RunResult {
     /// `goals[0]` = initial goals, `goals[r]` = goals after round `r`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goals: Option<Vec<Vec<[usize; 2]>>>,
-}
-
-/// Serializes core's [`Activity`] (core has no serde).
-#[derive(Serialize)]
-#[serde(remote = "Activity")]
-struct ActivityDef {
-    moves: u64,
-    turns_90: u64,
-    turns_180: u64,
-    idle_rounds: u64,
-    radio_tx_bytes: u64,
-    radio_rx_bytes: u64,
 }
 
 impl RunResult {
