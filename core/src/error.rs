@@ -82,6 +82,13 @@ pub enum SetupError {
     Param(ParamError),
     /// A text maze that could not be read.
     Parse(ParseError),
+    /// A robot's planner for a robot the team does not have.
+    NoSuchRobot {
+        /// The robot asked for.
+        robot: usize,
+        /// Robots in the team.
+        agents: usize,
+    },
 }
 
 impl From<ParamError> for SetupError {
@@ -138,6 +145,9 @@ impl fmt::Display for SetupError {
             }
             SetupError::Param(e) => e.fmt(f),
             SetupError::Parse(e) => e.fmt(f),
+            SetupError::NoSuchRobot { robot, agents } => {
+                write!(f, "robot {robot} is not one of the team's {agents}")
+            }
         }
     }
 }

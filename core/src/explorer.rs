@@ -23,7 +23,7 @@ use core::fmt;
 use heapless::Vec;
 
 use crate::error::SetupError;
-use crate::grid::{Cell, Dims, Dir, Grid};
+use crate::grid::{Cell, Dims, Dir, Grid, Terrain};
 use crate::map::{Knowledge, KnownMap};
 use crate::methods::{Method, MethodKind};
 use crate::search::Bfs;
@@ -121,6 +121,29 @@ pub enum Step {
     },
     /// The run is over.
     Finished(StopReason),
+}
+
+/// How an agent's turn is played: planned by this explorer, or reported from elsewhere (see
+/// [`Explorer::step_reported`]).
+#[derive(Clone, Copy, Debug)]
+enum Turn<'a> {
+    Plan,
+    Reported {
+        to: Option<Cell>,
+        learned: &'a [(Cell, Terrain)],
+        replan: bool,
+    },
+}
+
+/// The world of a reported turn: never asked anything.
+struct NoWorld;
+
+impl World for NoWorld {
+    type Error = core::convert::Infallible;
+
+    fn look(&mut self, _: AgentId, _: Cell, _: Dir, _: u8) -> Result<u8, Self::Error> {
+        Ok(0)
+    }
 }
 
 /// Brent's cycle detection over the team's state at the end of each round while the map does
@@ -392,19 +415,74 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         for (i, &p) in self.team.pos.iter().enumerate() {
             sense(&mut self.team.map, world, i, p, self.team.range)?;
         }
+        self.begin_known();
+        Ok(())
+    }
+
+    /// The initial goal assignment without the initial sensing: what [`begin`](Self::begin)
+    /// does once every agent has sensed. For a robot's replica of its team
+    /// ([`crate::robot::Robot`]), whose map holds its own first view
+    /// ([`sense_agent`](Self::sense_agent)) and its teammates' reported ones
+    /// ([`learn_reported`](Self::learn_reported)). Does nothing once begun.
+    pub fn begin_known(&mut self) {
+        if self.begun {
+            return;
+        }
         self.method.assign(&mut self.team, &mut self.bfs, true);
         self.begun = true;
-        Ok(())
     }
 
     /// Advances one agent: at the start of a round checks whether the run is over, then plans
     /// and moves the next agent in order and merges what it senses; after the last agent of
     /// the round assigns goals and applies the method's idle rule.
     pub fn step_agent<W: World>(&mut self, world: &mut W) -> Result<Step, W::Error> {
+        self.turn(world, Turn::Plan)
+    }
+
+    /// The next agent's turn ([`next_agent`](Self::next_agent)) happened elsewhere: the agent
+    /// planned it itself and reported it. `Some((to, learned))`: it is now at `to` (its cell:
+    /// it stayed) and learned `learned`; `None`: nothing was heard of this turn, so the agent
+    /// stayed and learned nothing as far as this explorer knows, and the round is not idle
+    /// (docs/decentralized.md). Everything else is [`step_agent`](Self::step_agent)'s own
+    /// bookkeeping: the checks and the method's `begin_round` at the start of a round, rounds,
+    /// cost, occupancy, the give-way rule of a broken cycle, and after the last agent the
+    /// assignment, the idle rule and the cycle watch. `replan`: also call the method's
+    /// `next_cell` for the agent and ignore its answer, for a method that draws from a random
+    /// source there (cu_mnm), so that the source advances as on the planner of the whole team.
+    pub fn step_reported(
+        &mut self,
+        report: Option<(Cell, &[(Cell, Terrain)])>,
+        replan: bool,
+    ) -> Step {
+        let turn = match report {
+            Some((to, learned)) => Turn::Reported {
+                to: Some(to),
+                learned,
+                replan,
+            },
+            None => Turn::Reported {
+                to: None,
+                learned: &[],
+                replan,
+            },
+        };
+        match self.turn(&mut NoWorld, turn) {
+            Ok(step) => step,
+            Err(never) => match never {},
+        }
+    }
+
+    /// One agent's turn, planned here ([`Turn::Plan`]) or reported from elsewhere: the one
+    /// implementation behind [`step_agent`](Self::step_agent) and
+    /// [`step_reported`](Self::step_reported).
+    fn turn<W: World>(&mut self, world: &mut W, how: Turn<'_>) -> Result<Step, W::Error> {
         if let Some(r) = self.stop {
             return Ok(Step::Finished(r));
         }
-        self.begin(world)?;
+        match how {
+            Turn::Plan => self.begin(world)?,
+            Turn::Reported { .. } => self.begin_known(),
+        }
         if !self.in_round {
             if let Some(r) = self.check_stop() {
                 return Ok(self.finish(r));
@@ -421,7 +499,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         let mut sensed = Ok(());
         if self.team.is_active(i) {
             // What this robot sensed a round ago and the link delayed reaches the team now.
-            if let Some(p) = self.pending[i].take() {
+            if let (Turn::Plan, Some(p)) = (how, self.pending[i].take()) {
                 if let Err(e) = sense(&mut self.team.map, world, i, p, range) {
                     self.pending[i] = Some(p);
                     return Err(e);
@@ -436,28 +514,58 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
                 self.cycle.yielded_in_round = true;
                 None
             } else {
-                self.method.next_cell(&self.team, i, &mut self.bfs)
-            };
-            if let Some(to) = planned {
-                // Only into a cell the team knows to be free and nobody occupies.
-                let known_free = self.team.map.knowledge(to) == Knowledge::Free;
-                if let Some(dir) = Dir::between(&dims, from, to).filter(|_| known_free) {
-                    if self.team.map.is_passable(to, true) {
-                        world.drive(i, from, dir)?;
-                        self.team.map.set_occupied(from, false);
-                        self.team.map.set_occupied(to, true);
-                        self.team.pos[i] = to;
-                        self.cost += 1;
-                        self.moved_in_round += 1;
-                        step = Step::Moved { agent: i, from, to };
+                match how {
+                    Turn::Plan => self.method.next_cell(&self.team, i, &mut self.bfs),
+                    Turn::Reported { replan, .. } => {
+                        if replan {
+                            let _ = self.method.next_cell(&self.team, i, &mut self.bfs);
+                        }
+                        None
                     }
                 }
+            };
+            let moved_to = match (how, planned) {
+                (Turn::Plan, Some(to)) => {
+                    // Only into a cell the team knows to be free and nobody occupies.
+                    let known_free = self.team.map.knowledge(to) == Knowledge::Free;
+                    match Dir::between(&dims, from, to).filter(|_| known_free) {
+                        Some(dir) if self.team.map.is_passable(to, true) => {
+                            world.drive(i, from, dir)?;
+                            Some(to)
+                        }
+                        _ => None,
+                    }
+                }
+                // Where the agent says it is, even if this explorer missed its earlier moves.
+                (Turn::Reported { to: Some(to), .. }, _) => {
+                    Some(to).filter(|&to| to != from && to.index() < dims.len())
+                }
+                _ => None,
+            };
+            if let Some(to) = moved_to {
+                self.team.map.set_occupied(from, false);
+                self.team.map.set_occupied(to, true);
+                self.team.pos[i] = to;
+                self.cost += 1;
+                self.moved_in_round += 1;
+                step = Step::Moved { agent: i, from, to };
             }
             let at = self.team.pos[i];
-            if world.delivered(i) {
-                sensed = sense(&mut self.team.map, world, i, at, range);
-            } else {
-                self.pending[i] = Some(at);
+            match how {
+                Turn::Plan => {
+                    if world.delivered(i) {
+                        sensed = sense(&mut self.team.map, world, i, at, range);
+                    } else {
+                        self.pending[i] = Some(at);
+                    }
+                }
+                Turn::Reported { to, learned, .. } => {
+                    for &(c, t) in learned {
+                        self.team.map.learn(c, t);
+                    }
+                    // An unheard turn may have moved or learned: not an idle round.
+                    self.merged_in_round |= to.is_none();
+                }
             }
         }
         self.next_agent += 1;
@@ -664,5 +772,53 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
     /// The agent that moves next.
     pub fn next_agent(&self) -> AgentId {
         self.next_agent
+    }
+
+    /// Agent `agent` senses from where it stands and the map takes what it sees, outside any
+    /// turn: a robot's own first view, before [`begin_known`](Self::begin_known).
+    pub fn sense_agent<W: World>(&mut self, world: &mut W, agent: AgentId) -> Result<(), W::Error> {
+        match self.team.pos.get(agent) {
+            Some(&at) => sense(&mut self.team.map, world, agent, at, self.team.range),
+            None => Ok(()),
+        }
+    }
+
+    /// Merges cells learned elsewhere (a teammate's report that came late, or was relayed)
+    /// outside any turn; returns how many were unknown. A round in which this teaches
+    /// something is not idle.
+    pub fn learn_reported(&mut self, learned: &[(Cell, Terrain)]) -> usize {
+        let mut new = 0;
+        for &(c, t) in learned {
+            new += usize::from(self.team.map.learn(c, t));
+        }
+        self.merged_in_round |= new > 0;
+        new
+    }
+
+    /// Overwrites what this explorer holds of `agent`: its position, goal and whether it
+    /// works (a robot's roster: a teammate heard again, or given up). Occupancy is left to
+    /// the caller ([`mark_occupied`](Self::mark_occupied)). A round in which this changes
+    /// anything is not idle. False, and nothing changed, for an agent the team does not have
+    /// or a cell outside the maze.
+    pub fn place_agent(&mut self, agent: AgentId, pos: Cell, goal: Cell, active: bool) -> bool {
+        let len = self.team.dims().len();
+        if agent >= self.team.len() || pos.index() >= len || goal.index() >= len {
+            return false;
+        }
+        self.merged_in_round |= self.team.pos[agent] != pos
+            || self.team.goals[agent] != goal
+            || self.team.active[agent] != active;
+        self.team.pos[agent] = pos;
+        self.team.goals[agent] = goal;
+        self.team.active[agent] = active;
+        if !active {
+            self.pending[agent] = None;
+        }
+        true
+    }
+
+    /// Marks or clears an agent on `cell` of the map (see [`place_agent`](Self::place_agent)).
+    pub fn mark_occupied(&mut self, cell: Cell, occupied: bool) {
+        self.team.map.set_occupied(cell, occupied);
     }
 }

@@ -1,0 +1,601 @@
+//! One robot's own planner, for a team without a central planner (docs/decentralized.md).
+//!
+//! A [`Robot`] holds a *replica* of the team's [`Explorer`] as this robot knows it: its own
+//! map, its own position and goal, and its teammates where they last reported themselves. It
+//! plays its own turns with the method, and its teammates' turns from their [`Report`]s, in
+//! the model's order, so with every report delivered each robot decides exactly as the planner
+//! of the whole team would. A roster keeps when each teammate was last heard; one not heard
+//! for [`RobotConfig::expiry`] rounds stops blocking cells and holding its goal until it is
+//! heard again.
+//!
+//! ```
+//! use mazeswarm_core::robot::{Robot, RobotConfig};
+//! use mazeswarm_core::{Config, Grid, methods::Nf};
+//! let mut world: Grid<49> = Grid::from_ascii(
+//!     "#######\n#.....#\n#.###.#\n#.....#\n#.#.#.#\n#.....#\n#######").unwrap();
+//! let d = world.dims();
+//! let starts = [d.cell(1, 1).unwrap()];
+//! let mut robot: Robot<49, 1, Nf> =
+//!     Robot::new(d, &starts, 0, Nf, Config::default(), RobotConfig::default()).unwrap();
+//! let Ok(_first) = robot.start(&mut world);
+//! while !robot.is_done() {
+//!     let Ok(_report) = robot.turn(&[], &mut world);
+//! }
+//! assert!(robot.map().is_complete());
+//! ```
+
+pub mod message;
+
+use heapless::Vec;
+
+pub use message::{MAX_LEARNED, MAX_VIEW_RANGE, Report};
+
+use crate::error::SetupError;
+use crate::explorer::{Config, Explorer, Step, StopReason};
+use crate::grid::{Cell, Dims, Dir, Terrain};
+use crate::map::{Knowledge, KnownMap};
+use crate::methods::{Method, MethodKind};
+use crate::sense::{AgentId, World};
+
+/// Rounds without a report after which a teammate's claims lapse, by default.
+pub const DEFAULT_EXPIRY: u32 = 10;
+
+/// Settings of a robot's planner beyond the explorer's [`Config`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct RobotConfig {
+    /// A teammate not heard from for this many rounds (its last report is `expiry` or more
+    /// rounds older than the turn at hand) no longer blocks cells and no longer holds its
+    /// goal, until it is heard again. At least 1.
+    pub expiry: u32,
+}
+
+impl Default for RobotConfig {
+    fn default() -> Self {
+        RobotConfig {
+            expiry: DEFAULT_EXPIRY,
+        }
+    }
+}
+
+impl RobotConfig {
+    /// The default settings with claims lapsing after `expiry` rounds (at least 1).
+    pub const fn with_expiry(expiry: u32) -> Self {
+        RobotConfig {
+            expiry: if expiry == 0 { 1 } else { expiry },
+        }
+    }
+}
+
+/// What a robot makes of a teammate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Standing {
+    /// Heard recently enough: it works, blocks its cell and holds its goal.
+    Heard,
+    /// Not heard for the expiry: treated like a failed robot that does not block, until it
+    /// is heard again.
+    Lapsed,
+    /// It said it stopped for good: a robot that stays where it is as an obstacle.
+    Done,
+}
+
+/// A teammate as last heard.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Mate {
+    /// The round of its latest report (0: its start, known from the setup).
+    pub heard: u32,
+    /// Where it said it was.
+    pub pos: Cell,
+    /// The goal it said it followed.
+    pub goal: Cell,
+    /// What this robot makes of it.
+    pub standing: Standing,
+}
+
+/// Counters of one robot's radio and turns.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RobotStats {
+    /// Reports sent (one per turn, the first view and the final one included).
+    pub reports_sent: u32,
+    /// Cells carried by the reports sent.
+    pub cells_sent: u32,
+    /// Reports taken in (from teammates; duplicates and its own ignored).
+    pub reports_heard: u32,
+    /// Turns in which a teammate's turn went unheard.
+    pub turns_unheard: u32,
+    /// Times a teammate's claims lapsed.
+    pub lapses: u32,
+    /// Own moves the world refused (a robot in the way that this one did not know of).
+    pub bumps: u32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Not started: [`Robot::start`] first.
+    New,
+    /// Its first view is sent; the first catch-up makes the initial assignment.
+    Started,
+    /// Playing rounds.
+    Running,
+    /// Its final report is sent: it only listens.
+    Silent,
+}
+
+/// One robot's planner: robot `me` of a team of at most `AGENTS` on a maze of at most `CELLS`
+/// cells, with method `M`.
+#[derive(Clone, Debug)]
+pub struct Robot<const CELLS: usize, const AGENTS: usize, M> {
+    me: AgentId,
+    replica: Explorer<CELLS, AGENTS, M>,
+    roster: Vec<Mate, AGENTS>,
+    expiry: u32,
+    replan: bool,
+    /// The round of this robot's next own turn.
+    round: u32,
+    phase: Phase,
+    stats: RobotStats,
+}
+
+/// A robot's world seen through its own turn: the link of a central planner does not exist
+/// (every reading is the robot's own), and a refused move is remembered.
+struct Own<'a, W> {
+    inner: &'a mut W,
+    drive_failed: bool,
+}
+
+impl<W: World> World for Own<'_, W> {
+    type Error = W::Error;
+
+    fn look(&mut self, agent: AgentId, from: Cell, dir: Dir, range: u8) -> Result<u8, W::Error> {
+        self.inner.look(agent, from, dir, range)
+    }
+
+    fn drive(&mut self, agent: AgentId, from: Cell, dir: Dir) -> Result<(), W::Error> {
+        let r = self.inner.drive(agent, from, dir);
+        self.drive_failed = r.is_err();
+        r
+    }
+}
+
+/// Which cells of a small square around a robot were unknown before its turn: what it newly
+/// learns in the turn is the difference (sensing reaches at most `R` cells from a cell at
+/// most one step away).
+struct Unknowns {
+    top: usize,
+    left: usize,
+    side: usize,
+    bits: u128,
+}
+
+impl Unknowns {
+    fn around<const CELLS: usize>(map: &KnownMap<CELLS>, at: Cell, radius: usize) -> Self {
+        let dims = map.dims();
+        let (r, c) = dims.coords(at);
+        let mut u = Unknowns {
+            top: r.saturating_sub(radius),
+            left: c.saturating_sub(radius),
+            side: 2 * radius + 1,
+            bits: 0,
+        };
+        let bits = u
+            .cells(dims)
+            .filter(|&(_, cell)| map.is_unknown(cell))
+            .fold(0u128, |b, (k, _)| b | 1 << k);
+        u.bits = bits;
+        u
+    }
+
+    fn cells(&self, dims: Dims) -> impl Iterator<Item = (usize, Cell)> + '_ {
+        (0..self.side * self.side).filter_map(move |k| {
+            let cell = dims.cell(self.top + k / self.side, self.left + k % self.side)?;
+            Some((k, cell))
+        })
+    }
+
+    fn learned<const CELLS: usize>(
+        &self,
+        map: &KnownMap<CELLS>,
+    ) -> Vec<(Cell, Terrain), MAX_LEARNED> {
+        let mut out = Vec::new();
+        for (k, cell) in self.cells(map.dims()) {
+            if self.bits & (1 << k) == 0 {
+                continue;
+            }
+            let t = match map.knowledge(cell) {
+                Knowledge::Unknown => continue,
+                Knowledge::Free => Terrain::Free,
+                Knowledge::Wall => Terrain::Wall,
+            };
+            // At most 8 * R + 1 cells are new after one sensing, R <= MAX_VIEW_RANGE.
+            let _ = out.push((cell, t));
+        }
+        out
+    }
+}
+
+impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CELLS, AGENTS, M> {
+    /// The planner of robot `me` of a team starting at `starts` on a maze of `dims` (what a
+    /// robot knows before it starts: the maze's size and where everyone starts).
+    pub fn new(
+        dims: Dims,
+        starts: &[Cell],
+        me: AgentId,
+        method: M,
+        config: Config,
+        robot: RobotConfig,
+    ) -> Result<Self, SetupError> {
+        if config.view_range > MAX_VIEW_RANGE {
+            return Err(SetupError::ViewRange {
+                range: config.view_range,
+                max: usize::from(MAX_VIEW_RANGE),
+            });
+        }
+        let replan = method.kind() == MethodKind::CuMnm;
+        let replica = Explorer::blind(dims, starts, method, config)?;
+        if me >= starts.len() {
+            return Err(SetupError::NoSuchRobot {
+                robot: me,
+                agents: starts.len(),
+            });
+        }
+        let mut roster = Vec::new();
+        for &c in starts {
+            // Capacity was checked by the explorer.
+            let _ = roster.push(Mate {
+                heard: 0,
+                pos: c,
+                goal: c,
+                standing: Standing::Heard,
+            });
+        }
+        Ok(Robot {
+            me,
+            replica,
+            roster,
+            expiry: robot.expiry.max(1),
+            replan,
+            round: 0,
+            phase: Phase::New,
+            stats: RobotStats::default(),
+        })
+    }
+
+    /// The robot's first view: it senses from its start and returns the report of round 0
+    /// to broadcast. Every robot starts before any robot takes its first turn. Nothing
+    /// (an empty report) if called again.
+    pub fn start<W: World>(&mut self, world: &mut W) -> Result<Report, W::Error> {
+        let at = self.position();
+        if self.phase != Phase::New {
+            return Ok(self.report(at, Vec::new(), false));
+        }
+        let before = Unknowns::around(self.replica.map(), at, usize::from(self.view_range()));
+        self.replica.sense_agent(world, self.me)?;
+        let learned = before.learned(self.replica.map());
+        let report = self.report(at, learned, false);
+        self.phase = Phase::Started;
+        self.round = 1;
+        Ok(report)
+    }
+
+    /// Processes what this robot has heard since its last turn, in the model's order
+    /// (docs/decentralized.md §3): late reports first (their cells and positions), then its
+    /// teammates' turns since its own last one — those after it of the previous round, which
+    /// ends that round on the replica (the method's assignment), then those before it of this
+    /// round — each from its report, or as "stayed, learned nothing" if none came. Once the
+    /// robot is done it still takes in what it hears.
+    pub fn catch_up(&mut self, inbox: &[Report]) {
+        if self.phase == Phase::New {
+            return;
+        }
+        // Reports that are not one of the turns to play now, in canonical order.
+        let mut last: Option<(u32, AgentId, usize)> = None;
+        while let Some((k, rep)) = inbox
+            .iter()
+            .enumerate()
+            .filter(|&(k, r)| self.is_teammate(r.sender) && !self.plays(r, inbox, k))
+            .filter(|&(k, r)| last.is_none_or(|l| (r.round, r.sender, k) > l))
+            .min_by_key(|&(k, r)| (r.round, r.sender, k))
+        {
+            last = Some((rep.round, rep.sender, k));
+            self.absorb(rep);
+        }
+        if self.phase == Phase::Started {
+            self.replica.begin_known();
+            self.phase = Phase::Running;
+        }
+        if self.phase != Phase::Running {
+            return;
+        }
+        let (me, round, agents) = (self.me, self.round, self.roster.len());
+        let after = (me + 1..agents).filter_map(|j| Some((round.checked_sub(1)?, j)));
+        let before = (0..me).map(|j| (round, j));
+        for (round, j) in after.filter(|&(r, _)| r >= 1).chain(before) {
+            let rep = inbox.iter().find(|r| r.sender == j && r.round == round);
+            if self.replica.stop_reason().is_some() {
+                if let Some(rep) = rep {
+                    self.absorb(rep);
+                }
+                continue;
+            }
+            match rep {
+                Some(rep) => self.heard_turn(rep),
+                None => self.unheard_turn(round, j),
+            }
+        }
+    }
+
+    /// The robot's own turn, after [`catch_up`](Self::catch_up): it plans with the method on
+    /// what it knows, moves through `world`, senses, and returns its report to broadcast. A
+    /// move the world refuses is a turn spent in place. The turn in which the robot finds its
+    /// planner stopped returns its final report (`done`); after that, `None`.
+    pub fn act<W: World>(&mut self, world: &mut W) -> Result<Option<Report>, W::Error> {
+        if self.phase != Phase::Running {
+            return Ok(None);
+        }
+        let at = self.position();
+        let goal = self.goal();
+        let radius = usize::from(self.view_range()) + 1;
+        let before = Unknowns::around(self.replica.map(), at, radius);
+        let mut own = Own {
+            inner: world,
+            drive_failed: false,
+        };
+        let step = match self.replica.step_agent(&mut own) {
+            Ok(step) => step,
+            Err(_) if own.drive_failed => {
+                self.stats.bumps += 1;
+                self.replica.step_reported(Some((at, &[][..])), false)
+            }
+            Err(e) => return Err(e),
+        };
+        match step {
+            Step::Finished(_) => {
+                self.phase = Phase::Silent;
+                return Ok(Some(self.report(at, Vec::new(), true)));
+            }
+            Step::Moved { from, to, .. } => {
+                self.refresh(from);
+                self.refresh(to);
+            }
+            Step::Stayed { .. } => {}
+        }
+        let learned = before.learned(self.replica.map());
+        let report = Report {
+            goal,
+            ..self.report(self.position(), learned, false)
+        };
+        self.round += 1;
+        Ok(Some(report))
+    }
+
+    /// [`catch_up`](Self::catch_up) with `inbox`, then [`act`](Self::act).
+    pub fn turn<W: World>(
+        &mut self,
+        inbox: &[Report],
+        world: &mut W,
+    ) -> Result<Option<Report>, W::Error> {
+        self.catch_up(inbox);
+        self.act(world)
+    }
+
+    fn report(
+        &mut self,
+        pos: Cell,
+        learned: Vec<(Cell, Terrain), MAX_LEARNED>,
+        done: bool,
+    ) -> Report {
+        self.stats.reports_sent += 1;
+        self.stats.cells_sent += learned.len() as u32;
+        Report {
+            sender: self.me,
+            round: self.round,
+            pos,
+            goal: if done { pos } else { self.goal() },
+            done,
+            learned,
+        }
+    }
+
+    fn is_teammate(&self, j: AgentId) -> bool {
+        j != self.me && j < self.roster.len()
+    }
+
+    /// The round of teammate `j`'s turn that this robot plays at its coming turn.
+    fn slot(&self, j: AgentId) -> Option<u32> {
+        match self.phase {
+            Phase::Started | Phase::Running if j < self.me => Some(self.round),
+            Phase::Running if j > self.me => self.round.checked_sub(1).filter(|&r| r >= 1),
+            _ => None,
+        }
+    }
+
+    /// True if `inbox[k]` is the first report of a turn this catch-up plays.
+    fn plays(&self, rep: &Report, inbox: &[Report], k: usize) -> bool {
+        self.slot(rep.sender) == Some(rep.round)
+            && inbox
+                .iter()
+                .position(|r| r.sender == rep.sender && r.round == rep.round)
+                == Some(k)
+    }
+
+    /// A teammate's turn, as it reported it.
+    fn heard_turn(&mut self, rep: &Report) {
+        let j = rep.sender;
+        let Some(mate) = self.roster.get(j).copied() else {
+            return;
+        };
+        if mate.standing == Standing::Done {
+            self.absorb(rep);
+            return;
+        }
+        self.stats.reports_heard += 1;
+        let from = self.replica.team().position(j);
+        // Heard again, it works and holds the goal it follows.
+        self.replica.place_agent(j, from, rep.goal, true);
+        if let Some(m) = self.roster.get_mut(j) {
+            m.standing = Standing::Heard;
+        }
+        self.refresh(from);
+        match self
+            .replica
+            .step_reported(Some((rep.pos, rep.learned.as_slice())), self.replan)
+        {
+            Step::Finished(_) => {
+                // The replica's run is over: only the knowledge counts now.
+                self.stats.reports_heard -= 1;
+                self.absorb(rep);
+                return;
+            }
+            Step::Moved { .. } | Step::Stayed { .. } => {}
+        }
+        self.refresh(from);
+        self.refresh(rep.pos);
+        self.note(rep);
+    }
+
+    /// A teammate's turn of which nothing was heard.
+    fn unheard_turn(&mut self, round: u32, j: AgentId) {
+        self.stats.turns_unheard += 1;
+        if let Some(mate) = self.roster.get(j).copied() {
+            if mate.standing == Standing::Heard && round.saturating_sub(mate.heard) >= self.expiry {
+                self.lapse(j);
+            }
+        }
+        self.replica.step_reported(None, self.replan);
+    }
+
+    /// Teammate `j`'s claims lapse: it no longer blocks its cell or holds its goal.
+    fn lapse(&mut self, j: AgentId) {
+        let at = self.replica.team().position(j);
+        self.replica.place_agent(j, at, at, false);
+        if let Some(m) = self.roster.get_mut(j) {
+            m.standing = Standing::Lapsed;
+        }
+        self.stats.lapses += 1;
+        self.refresh(at);
+    }
+
+    /// A report that is not a turn to play now: its cells are merged, and if it is the newest
+    /// from its sender, its position and goal overwrite the roster's.
+    fn absorb(&mut self, rep: &Report) {
+        let j = rep.sender;
+        let Some(mate) = self.roster.get(j).copied() else {
+            return;
+        };
+        self.stats.reports_heard += 1;
+        self.replica.learn_reported(&rep.learned);
+        if rep.round < mate.heard || (mate.standing == Standing::Done && !rep.done) {
+            return;
+        }
+        let from = self.replica.team().position(j);
+        let goal = if rep.done { rep.pos } else { rep.goal };
+        self.replica.place_agent(j, rep.pos, goal, !rep.done);
+        if let Some(m) = self.roster.get_mut(j) {
+            m.standing = Standing::Heard;
+        }
+        self.refresh(from);
+        self.refresh(rep.pos);
+        self.note(rep);
+    }
+
+    /// Records `rep` in the roster; a final report makes its sender an obstacle for good.
+    fn note(&mut self, rep: &Report) {
+        let j = rep.sender;
+        if rep.done {
+            self.replica.place_agent(j, rep.pos, rep.pos, false);
+        }
+        if let Some(m) = self.roster.get_mut(j) {
+            m.heard = m.heard.max(rep.round);
+            m.pos = rep.pos;
+            m.goal = rep.goal;
+            m.standing = if rep.done {
+                Standing::Done
+            } else {
+                Standing::Heard
+            };
+        }
+        self.refresh(rep.pos);
+    }
+
+    /// Sets the occupancy of `cell` on the replica: held by this robot or by a teammate that
+    /// blocks (heard, or done), not by a lapsed one.
+    fn refresh(&mut self, cell: Cell) {
+        let team = self.replica.team();
+        let held = (0..team.len()).any(|a| {
+            team.position(a) == cell
+                && (a == self.me
+                    || self
+                        .roster
+                        .get(a)
+                        .is_some_and(|m| m.standing != Standing::Lapsed))
+        });
+        self.replica.mark_occupied(cell, held);
+    }
+
+    /// This robot's index in the team.
+    pub fn me(&self) -> AgentId {
+        self.me
+    }
+
+    /// The team as this robot knows it: its map, everyone's last known position and goal.
+    pub fn replica(&self) -> &Explorer<CELLS, AGENTS, M> {
+        &self.replica
+    }
+
+    /// This robot's known map.
+    pub fn map(&self) -> &KnownMap<CELLS> {
+        self.replica.map()
+    }
+
+    /// Where this robot is.
+    pub fn position(&self) -> Cell {
+        self.replica.team().position(self.me)
+    }
+
+    /// This robot's goal (its own cell for HEDAC).
+    pub fn goal(&self) -> Cell {
+        self.replica
+            .team()
+            .goals()
+            .get(self.me)
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// Every teammate as last heard (this robot's own entry is its start).
+    pub fn roster(&self) -> &[Mate] {
+        &self.roster
+    }
+
+    /// The round of this robot's next own turn (0 before it starts).
+    pub fn round(&self) -> u32 {
+        self.round
+    }
+
+    /// The last round the replica has ended (its goals are those assigned after it).
+    pub fn ended_round(&self) -> u32 {
+        self.replica.rounds() - u32::from(self.replica.in_round())
+    }
+
+    /// True once the robot has sent its final report: it stays where it is for good.
+    pub fn is_done(&self) -> bool {
+        self.phase == Phase::Silent
+    }
+
+    /// Why this robot's planner stopped, once it has.
+    pub fn stop_reason(&self) -> Option<StopReason> {
+        self.replica.stop_reason()
+    }
+
+    /// The robot's counters.
+    pub fn stats(&self) -> RobotStats {
+        self.stats
+    }
+
+    fn view_range(&self) -> u8 {
+        self.replica.team().view_range()
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,39 @@
+//! What a robot tells its teammates after each of its turns (docs/decentralized.md §2): a
+//! plain in-memory value for now; its radio encoding is left to `core/src/wire`.
+
+use heapless::Vec;
+
+use crate::grid::{Cell, Terrain};
+use crate::sense::AgentId;
+
+/// The largest view range a robot's planner takes: what it newly sees in one turn then fits
+/// in a [`Report`] (at most `8 * R + 1` cells).
+pub const MAX_VIEW_RANGE: u8 = 4;
+
+/// The most cells one report carries: `8 * MAX_VIEW_RANGE + 1`.
+pub const MAX_LEARNED: usize = 8 * MAX_VIEW_RANGE as usize + 1;
+
+/// A robot's broadcast after its move and its sensing.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Report {
+    /// Who sends it.
+    pub sender: AgentId,
+    /// The round of the turn it reports (0: the first view from the start, before round 1).
+    pub round: u32,
+    /// Where the sender is after its turn.
+    pub pos: Cell,
+    /// The goal it followed in this turn (its own cell for HEDAC and once done).
+    pub goal: Cell,
+    /// The sender has stopped for good (its own map is complete, or its planner stopped):
+    /// it stays where it is from now on and sends nothing more.
+    pub done: bool,
+    /// The cells it newly learned in this turn, with their value, in row-major order.
+    pub learned: Vec<(Cell, Terrain), MAX_LEARNED>,
+}
+
+impl Report {
+    /// The order in which a robot processes reports: by round, then by sender.
+    pub fn key(&self) -> (u32, AgentId) {
+        (self.round, self.sender)
+    }
+}
