@@ -140,7 +140,9 @@ pub struct Robot<const CELLS: usize, const AGENTS: usize, M> {
 /// (every reading is the robot's own), and a refused move is remembered.
 struct Own<'a, W> {
     inner: &'a mut W,
-    drive_failed: bool,
+    /// The cell a refused move went for.
+    refused: Option<Cell>,
+    dims: Dims,
 }
 
 impl<W: World> World for Own<'_, W> {
@@ -152,7 +154,9 @@ impl<W: World> World for Own<'_, W> {
 
     fn drive(&mut self, agent: AgentId, from: Cell, dir: Dir) -> Result<(), W::Error> {
         let r = self.inner.drive(agent, from, dir);
-        self.drive_failed = r.is_err();
+        if r.is_err() {
+            self.refused = self.dims.step(from, dir);
+        }
         r
     }
 }
@@ -338,15 +342,21 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
         let before = Unknowns::around(self.replica.map(), at, radius);
         let mut own = Own {
             inner: world,
-            drive_failed: false,
+            refused: None,
+            dims: self.replica.map().dims(),
         };
         let step = match self.replica.step_agent(&mut own) {
             Ok(step) => step,
-            Err(_) if own.drive_failed => {
+            Err(e) => {
+                let Some(cell) = own.refused else {
+                    return Err(e);
+                };
+                // Something this robot did not know of is in the way: it stays, and takes
+                // the cell as held until a report says otherwise. The round is not idle.
                 self.stats.bumps += 1;
-                self.replica.step_reported(Some((at, &[][..])), false)
+                self.replica.mark_occupied(cell, true);
+                self.replica.step_reported(None, false)
             }
-            Err(e) => return Err(e),
         };
         match step {
             Step::Finished(_) => {

@@ -6,6 +6,7 @@
 pub mod bench;
 pub mod beyond;
 pub mod bound;
+pub mod decentral;
 pub mod energy;
 pub mod gif;
 pub mod lambda;

@@ -110,7 +110,7 @@ pub fn simulate(
     }
 }
 
-fn on_big_stack<T: Send>(
+pub(crate) fn on_big_stack<T: Send>(
     bytes: usize,
     f: impl FnOnce() -> Result<T, SimError> + Send,
 ) -> Result<T, SimError> {

@@ -1,0 +1,590 @@
+//! Decentralized runs (docs/decentralized.md): every robot plans on its own
+//! [`Robot`](mazeswarm_core::robot::Robot), and the host is only the world — the true maze,
+//! where the robots really are, and the radio that carries their reports within a range and
+//! may drop them.
+//!
+//! With infinite range and no loss a run is the team planner's run, decision for decision
+//! (`tests/tests/decentral.rs` checks it on every golden scenario).
+
+use std::time::Instant;
+
+use fixed::types::I16F16;
+use mazeswarm_core::energy::{EnergyModel, Odometry};
+use mazeswarm_core::grid::{Dims, Dir, Grid, Terrain};
+use mazeswarm_core::methods::{CuBso, CuJgr, CuMnm, CuNew, CuZone, FloodFill, Hedac, Nf};
+use mazeswarm_core::robot::{DEFAULT_EXPIRY, Report, Robot, RobotConfig};
+use mazeswarm_core::search::{Bfs, Blocking, INF};
+use mazeswarm_core::sense::free_run;
+use mazeswarm_core::{
+    AgentId, Cell, Config, Knowledge, KnownMap, Method, MethodKind, SetupError, StopReason, World,
+};
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::Serialize;
+
+use crate::scenario::Scenario;
+use crate::sim::tier::{InTier, Tier, on_big_stack};
+use crate::sim::{FieldType, Maze, MethodSpec, Record, ReplayError, RunResult, SimError};
+
+/// The radio of a decentralized run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Comm {
+    /// A report reaches the robots within this Manhattan distance of its sender when it is
+    /// sent (walls do not block); `None`: every robot.
+    pub range: Option<u32>,
+    /// Probability that a report does not reach a robot in range (each receiver apart),
+    /// drawn from a source seeded by the run's seed.
+    pub loss: f64,
+    /// Rounds without a report after which a teammate's claims lapse (`None`: the core's
+    /// default, [`DEFAULT_EXPIRY`]).
+    pub expiry: Option<u32>,
+}
+
+impl Comm {
+    /// Every report reaches every robot.
+    pub const PERFECT: Comm = Comm {
+        range: None,
+        loss: 0.0,
+        expiry: None,
+    };
+
+    /// Reports reach robots within `range` (`None`: all), none lost.
+    pub const fn range(range: Option<u32>) -> Comm {
+        Comm {
+            range,
+            loss: 0.0,
+            expiry: None,
+        }
+    }
+}
+
+impl Default for Comm {
+    fn default() -> Self {
+        Comm::PERFECT
+    }
+}
+
+/// What a decentralized run adds to a [`RunResult`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CommStats {
+    /// The range (`None`: infinite).
+    pub comm_range: Option<u32>,
+    /// The loss probability.
+    pub comm_loss: f64,
+    /// The first round after which every robot's own map was complete, counting the reports
+    /// it has received by then (`None`: some robot stopped without it).
+    pub rounds_all_know: Option<u32>,
+    /// Rounds simulated: until every robot had stopped.
+    pub rounds_simulated: u32,
+    /// Moves of all robots over the whole simulation (the result's `cost` counts up to its
+    /// `rounds`).
+    pub cost_all: u64,
+    /// Reports sent (each broadcast once).
+    pub comm_frames: u64,
+    /// Cells carried by the reports sent.
+    pub comm_cells: u64,
+    /// Reports that reached a robot in range.
+    pub frames_received: u64,
+    /// Reports lost on the way to a robot in range (counted per receiver).
+    pub frames_dropped: u64,
+    /// Times a teammate's claims lapsed on some robot.
+    pub lapses: u64,
+    /// Moves the world refused because a robot was in the way.
+    pub bumps: u64,
+    /// Each robot's stop reason.
+    pub robot_stops: Vec<&'static str>,
+}
+
+/// One decentralized run: the result as [`simulate`](crate::simulate) gives it, with
+/// `rounds` until the union of the robots' maps is complete (as the follow-up paper counts,
+/// docs/paper2.md), and the communication.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DecentralResult {
+    /// The run's result; `rounds`, `cost` and `stopped` count up to the union's completion.
+    #[serde(flatten)]
+    pub run: RunResult,
+    /// The communication and the rest of the simulation.
+    #[serde(flatten)]
+    pub comm: CommStats,
+}
+
+/// A robot bumped into another.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Blocked;
+
+/// The true maze and where the robots really are: what each robot's sensors and wheels meet.
+struct Truth<const C: usize> {
+    grid: Grid<C>,
+    pos: Vec<Cell>,
+}
+
+impl<const C: usize> World for Truth<C> {
+    type Error = Blocked;
+
+    fn look(&mut self, _: AgentId, from: Cell, dir: Dir, range: u8) -> Result<u8, Blocked> {
+        Ok(free_run(&self.grid, from, dir, range))
+    }
+
+    fn drive(&mut self, agent: AgentId, from: Cell, dir: Dir) -> Result<(), Blocked> {
+        let to = self.grid.dims().step(from, dir).ok_or(Blocked)?;
+        if !self.grid.is_free(to) || self.pos.contains(&to) {
+            return Err(Blocked);
+        }
+        let p = self.pos.get_mut(agent).ok_or(Blocked)?;
+        *p = to;
+        Ok(())
+    }
+}
+
+/// Runs one decentralized exploration of `maze` from `starts` (faults of `spec` are not
+/// applied; `record.on_round` is not called).
+pub fn simulate_decentralized(
+    maze: &Maze,
+    starts: &[(usize, usize)],
+    spec: &MethodSpec,
+    record: Record<'_>,
+    comm: Comm,
+) -> Result<DecentralResult, SimError> {
+    let tier = Tier::of(maze.rows, maze.cols, starts.len())?;
+    let job = Decentral {
+        maze,
+        starts,
+        spec,
+        trace: record.trace,
+        comm,
+    };
+    match tier.planner_stack() {
+        None => tier.dispatch(job),
+        // Every robot's planner of the larger tiers is large: build them with room.
+        Some(bytes) => on_big_stack(bytes, || tier.dispatch(job)),
+    }
+}
+
+/// [`simulate_decentralized`] in one tier.
+struct Decentral<'m> {
+    maze: &'m Maze,
+    starts: &'m [(usize, usize)],
+    spec: &'m MethodSpec,
+    trace: bool,
+    comm: Comm,
+}
+
+impl InTier for Decentral<'_> {
+    type Output = Result<DecentralResult, SimError>;
+
+    fn run<const C: usize, const A: usize>(self) -> Self::Output {
+        run_in::<C, A>(self.maze, self.starts, self.spec, self.trace, self.comm)
+    }
+}
+
+fn run_in<const C: usize, const A: usize>(
+    maze: &Maze,
+    starts: &[(usize, usize)],
+    spec: &MethodSpec,
+    trace: bool,
+    comm: Comm,
+) -> Result<DecentralResult, SimError> {
+    let grid: Grid<C> = maze.to_grid()?;
+    let dims = grid.dims();
+    let mut cells: Vec<Cell> = Vec::new();
+    for (agent, &(r, c)) in starts.iter().enumerate() {
+        cells.push(dims.cell(r, c).ok_or(SetupError::StartOutside { agent })?);
+    }
+    if cells.len() > A {
+        return Err(SetupError::TooManyAgents {
+            agents: cells.len(),
+            capacity: A,
+        }
+        .into());
+    }
+    spec.params.validate().map_err(SetupError::Param)?;
+    if let Some(c) = grid.open_ring_cell() {
+        let (row, col) = dims.coords(c);
+        return Err(SetupError::OpenBorder { row, col }.into());
+    }
+    for (agent, &c) in cells.iter().enumerate() {
+        if !grid.is_free(c) {
+            let (row, col) = dims.coords(c);
+            return Err(SetupError::StartOnWall { agent, row, col }.into());
+        }
+    }
+    let config = Config {
+        view_range: spec.view_range,
+        round_limit: spec.round_limit,
+        progress_window: None,
+    };
+    let p = spec.params;
+    let lambda = p.lambda_for(spec.kind);
+    let run = Run {
+        grid,
+        starts: &cells,
+        config,
+        trace,
+        comm,
+        seed: p.seed,
+    };
+    match (spec.kind, spec.field) {
+        (MethodKind::CuNew, _) => run.go::<A, _>(|| CuNew::new(lambda)),
+        (MethodKind::Nf, _) => run.go::<A, _>(|| Nf),
+        (MethodKind::CuMnm, _) => {
+            run.go::<A, _>(|| CuMnm::new(Xoshiro256PlusPlus::seed_from_u64(p.seed)))
+        }
+        (MethodKind::CuJgr, _) => run.go::<A, _>(|| CuJgr::new(lambda)),
+        (MethodKind::CuBso, _) => run.go::<A, _>(CuBso::<C, A>::new),
+        (MethodKind::FloodFill, _) => run.go::<A, _>(|| FloodFill),
+        (MethodKind::Hedac, FieldType::F64) => {
+            run.go::<A, _>(|| Hedac::<f64, C>::new(p.hedac_alpha, p.hedac_iterations))
+        }
+        (MethodKind::Hedac, FieldType::F32) => {
+            run.go::<A, _>(|| Hedac::<f32, C>::new(p.hedac_alpha, p.hedac_iterations))
+        }
+        (MethodKind::Hedac, FieldType::Fixed) => {
+            run.go::<A, _>(|| Hedac::<I16F16, C>::new(p.hedac_alpha, p.hedac_iterations))
+        }
+        (MethodKind::CuZone, _) => run.go::<A, _>(|| CuZone::<C, A>::with_lambda(lambda)),
+    }
+}
+
+/// The parts of one run, passed once.
+struct Run<'a, const C: usize> {
+    grid: Grid<C>,
+    starts: &'a [Cell],
+    config: Config,
+    trace: bool,
+    comm: Comm,
+    seed: u64,
+}
+
+/// The radio: who hears a report.
+struct Radio {
+    range: Option<u32>,
+    loss: f64,
+    rng: Xoshiro256PlusPlus,
+    frames: u64,
+    cells: u64,
+    received: u64,
+    dropped: u64,
+}
+
+impl Radio {
+    fn send(&mut self, dims: &Dims, rep: Report, pos: &[Cell], inbox: &mut [Vec<Report>]) {
+        self.frames += 1;
+        self.cells += rep.learned.len() as u64;
+        let Some(&from) = pos.get(rep.sender) else {
+            return;
+        };
+        for (j, (&at, b)) in pos.iter().zip(inbox.iter_mut()).enumerate() {
+            if j == rep.sender || self.range.is_some_and(|r| dims.manhattan(from, at) > r) {
+                continue;
+            }
+            if self.loss > 0.0 && mazeswarm_core::unit_f64(&mut self.rng) < self.loss {
+                self.dropped += 1;
+            } else {
+                self.received += 1;
+                b.push(rep.clone());
+            }
+        }
+    }
+}
+
+/// True if `robot` knows every cell, counting the reports it has received and not yet
+/// processed (it takes them in at the start of its next turn).
+fn knows_all<const C: usize, const A: usize, M: Method<C, A>>(
+    robot: &Robot<C, A, M>,
+    inbox: &[Report],
+) -> bool {
+    let map = robot.map();
+    if map.is_complete() {
+        return true;
+    }
+    let heard: std::collections::HashSet<Cell> = inbox
+        .iter()
+        .flat_map(|r| r.learned.iter().map(|&(c, _)| c))
+        .filter(|&c| map.is_unknown(c))
+        .collect();
+    heard.len() == map.unknown_count()
+}
+
+/// Which cells some robot knows.
+fn union_map<const C: usize, const A: usize, M: Method<C, A>>(
+    dims: Dims,
+    robots: &[Box<Robot<C, A, M>>],
+) -> KnownMap<C> {
+    let mut u = KnownMap::<C>::empty();
+    u.reset(dims);
+    for c in dims.cells() {
+        let known = robots
+            .iter()
+            .map(|r| r.map().knowledge(c))
+            .find(|&k| k != Knowledge::Unknown);
+        match known {
+            Some(Knowledge::Free) => {
+                u.learn(c, Terrain::Free);
+            }
+            Some(Knowledge::Wall) => {
+                u.learn(c, Terrain::Wall);
+            }
+            _ => {}
+        }
+    }
+    u
+}
+
+impl<const C: usize> Run<'_, C> {
+    fn go<const A: usize, M: Method<C, A>>(
+        self,
+        make: impl Fn() -> M,
+    ) -> Result<DecentralResult, SimError> {
+        let dims = self.grid.dims();
+        let n = self.starts.len();
+        let expiry = self.comm.expiry.unwrap_or(DEFAULT_EXPIRY);
+        let mut robots: Vec<Box<Robot<C, A, M>>> = Vec::with_capacity(n);
+        for i in 0..n {
+            robots.push(Box::new(Robot::new(
+                dims,
+                self.starts,
+                i,
+                make(),
+                self.config,
+                RobotConfig::with_expiry(expiry),
+            )?));
+        }
+        let kind = robots
+            .first()
+            .map_or(MethodKind::Nf, |r| r.replica().kind());
+        let limit = self
+            .config
+            .round_limit
+            .unwrap_or(Config::default_round_limit(dims));
+        let truth_grid = self.grid.clone();
+        let mut truth = Truth {
+            grid: self.grid,
+            pos: self.starts.to_vec(),
+        };
+        let mut radio = Radio {
+            range: self.comm.range,
+            loss: self.comm.loss,
+            rng: Xoshiro256PlusPlus::seed_from_u64(self.seed ^ 0x7261_6469_6f6c_6f73),
+            frames: 0,
+            cells: 0,
+            received: 0,
+            dropped: 0,
+        };
+        let mut inbox: Vec<Vec<Report>> = vec![Vec::new(); n];
+        let coords = |cs: &[Cell]| -> Vec<[usize; 2]> {
+            cs.iter().map(|&c| [dims.row(c), dims.col(c)]).collect()
+        };
+        let mut planning = 0.0f64;
+        for robot in &mut robots {
+            let t = Instant::now();
+            let rep = match robot.start(&mut truth) {
+                Ok(r) => r,
+                Err(Blocked) => continue,
+            };
+            planning += t.elapsed().as_secs_f64();
+            radio.send(&dims, rep, &truth.pos, &mut inbox);
+        }
+        let complete = |robots: &[Box<Robot<C, A, M>>]| union_map(dims, robots).is_complete();
+        let mut union_round = complete(&robots).then_some(0);
+        let mut all_know = robots.iter().all(|r| r.map().is_complete()).then_some(0);
+        let mut goal_log: Vec<Vec<(u32, Cell)>> = vec![Vec::new(); n];
+        let mut positions: Vec<Vec<Cell>> = Vec::new();
+        let mut hash = mazeswarm_core::metrics::TraceHash::new();
+        let mut odo = Odometry::<A>::new(n);
+        let (mut cost, mut cost_at_union) = (0u64, 0u64);
+        let mut round = 0u32;
+        let mut capped = false;
+        while robots.iter().any(|r| !r.is_done()) {
+            if round > limit {
+                capped = true;
+                break;
+            }
+            round += 1;
+            let before = truth.pos.clone();
+            let mut acted = vec![false; n];
+            for i in 0..n {
+                let heard = std::mem::take(&mut inbox[i]);
+                let t = Instant::now();
+                let robot = &mut robots[i];
+                robot.catch_up(&heard);
+                let ended = robot.ended_round();
+                if goal_log[i].last().is_none_or(|&(r, _)| r < ended) {
+                    goal_log[i].push((ended, robot.goal()));
+                }
+                // A refused move is the robot's own business; `act` never fails on it.
+                let rep = robot.act(&mut truth).unwrap_or_default();
+                planning += t.elapsed().as_secs_f64();
+                if let Some(rep) = rep {
+                    acted[i] = !rep.done;
+                    radio.send(&dims, rep, &truth.pos, &mut inbox);
+                }
+            }
+            if !acted.iter().any(|&a| a) {
+                break;
+            }
+            let moved = before
+                .iter()
+                .zip(&truth.pos)
+                .filter(|(a, b)| a != b)
+                .count();
+            cost += moved as u64;
+            odo.round(&dims, &before, &truth.pos, |a| acted[a]);
+            hash.push(&dims, &truth.pos);
+            positions.push(truth.pos.clone());
+            if union_round.is_none() {
+                cost_at_union = cost;
+                if complete(&robots) {
+                    union_round = Some(round);
+                }
+            }
+            if all_know.is_none() && robots.iter().zip(&inbox).all(|(r, b)| knows_all(r, b)) {
+                all_know = Some(round);
+            }
+        }
+        if union_round.is_none() {
+            cost_at_union = cost;
+        }
+        let sim_rounds = positions.len() as u32;
+        // Rounds as the team planner counts them: the union's completion, or when the last
+        // robot's planner stopped.
+        let last = robots
+            .iter()
+            .map(|r| r.replica().rounds())
+            .max()
+            .unwrap_or(0);
+        let rounds = union_round.unwrap_or(last);
+        let stopped = if union_round.is_some() {
+            StopReason::Explored
+        } else if capped {
+            StopReason::RoundLimit
+        } else {
+            robots
+                .iter()
+                .filter(|r| r.replica().rounds() == last)
+                .find_map(|r| r.stop_reason())
+                .unwrap_or(StopReason::RoundLimit)
+        };
+        let union = union_map(dims, &robots);
+        let known_interior = union.known_interior();
+        let interior = dims.interior_len();
+        let ratio = |a: usize| {
+            if interior == 0 {
+                1.0
+            } else {
+                a as f64 / interior as f64
+            }
+        };
+        let mut bfs: Box<Bfs<C>> = Box::new(Bfs::new());
+        bfs.run_multi(&union, &truth.pos, Blocking::NoAgents);
+        let unreachable_left = union
+            .unknown_cells()
+            .filter(|c| bfs.dist().get(c.index()).is_none_or(|&d| d == INF))
+            .count();
+        let goals = (self.trace && kind.uses_goals()).then(|| {
+            (0..=sim_rounds)
+                .map(|r| {
+                    let row: Vec<Cell> = goal_log
+                        .iter()
+                        .enumerate()
+                        .map(|(i, log)| {
+                            log.iter()
+                                .rev()
+                                .find(|&&(e, _)| e <= r)
+                                .map_or(self.starts[i], |&(_, g)| g)
+                        })
+                        .collect();
+                    coords(&row)
+                })
+                .collect()
+        });
+        let stats = robots.iter().map(|r| r.stats());
+        let (lapses, bumps) = stats.fold((0u64, 0u64), |(l, b), s| {
+            (l + u64::from(s.lapses), b + u64::from(s.bumps))
+        });
+        let activity = odo.activity();
+        let run = RunResult {
+            method: kind.name(),
+            rounds,
+            cost: cost_at_union,
+            stopped,
+            coverage: ratio(known_interior),
+            efficiency: known_interior as f64 / cost_at_union.max(1) as f64,
+            published_efficiency: interior as f64 / cost_at_union.max(1) as f64,
+            map_quality: ratio(union.matching_interior(&truth_grid)),
+            published_map_quality: union.published_map_quality(&truth_grid),
+            planning_s: planning,
+            exploration_time_s: mazeswarm_core::metrics::exploration_time(planning, n, rounds),
+            unknown_left: union.unknown_count(),
+            unreachable_left,
+            messages_delayed: 0,
+            cycles_broken: robots
+                .iter()
+                .map(|r| r.replica().cycles_broken())
+                .max()
+                .unwrap_or(0),
+            trace_checksum: format!("{:#018x}", hash.value()),
+            activity,
+            energy_j: EnergyModel::default().joules(&activity),
+            trace: self
+                .trace
+                .then(|| positions.iter().map(|p| coords(p)).collect()),
+            goals,
+            rounds_lower_bound: None,
+            cost_lower_bound: None,
+            gap: None,
+        };
+        let comm = CommStats {
+            comm_range: self.comm.range,
+            comm_loss: self.comm.loss,
+            rounds_all_know: all_know,
+            rounds_simulated: sim_rounds,
+            cost_all: cost,
+            comm_frames: radio.frames,
+            comm_cells: radio.cells,
+            frames_received: radio.received,
+            frames_dropped: radio.dropped,
+            lapses,
+            bumps,
+            robot_stops: robots
+                .iter()
+                .map(|r| r.stop_reason().map_or("none", StopReason::name))
+                .collect(),
+        };
+        Ok(DecentralResult { run, comm })
+    }
+}
+
+/// Runs a scenario decentralized, with its trace.
+pub fn replay_decentralized(s: &Scenario, comm: Comm) -> Result<DecentralResult, SimError> {
+    let maze = Maze::from_rows(&s.maze);
+    let mut r = simulate_decentralized(
+        &maze,
+        &s.starts,
+        &MethodSpec::of(s),
+        Record {
+            trace: true,
+            on_round: None,
+        },
+        comm,
+    )?;
+    r.run = r
+        .run
+        .bounded(crate::bound::of(&maze, &s.starts, s.view_range));
+    Ok(r)
+}
+
+/// Reads and replays one scenario file decentralized: the JSON line of `mazeswarm replay
+/// --decentralized`, the same as `replay`'s with the communication fields after it.
+pub fn replay_decentralized_line(
+    path: &std::path::Path,
+    comm: Comm,
+) -> Result<String, ReplayError> {
+    let s = Scenario::from_file(path).map_err(ReplayError::Scenario)?;
+    let r = replay_decentralized(&s, comm).map_err(ReplayError::Sim)?;
+    let mut line = serde_json::Map::new();
+    line.insert("name".into(), s.name.into());
+    if let serde_json::Value::Object(o) = serde_json::to_value(&r).map_err(ReplayError::Json)? {
+        line.extend(o);
+    }
+    serde_json::to_string(&line).map_err(ReplayError::Json)
+}

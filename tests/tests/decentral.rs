@@ -1,0 +1,161 @@
+//! Decentralized runs (docs/decentralized.md): with perfect communication every robot's own
+//! planner decides exactly as the team planner (every golden scenario and random mazes, for
+//! every method); with range 1 every run still ends.
+
+use mazeswarm_core::methods::{CuNew, Params};
+use mazeswarm_core::robot::Robot;
+use mazeswarm_core::{MethodKind, StopReason};
+use mazeswarm_sim::decentral::{Comm, replay_decentralized_line, simulate_decentralized};
+use mazeswarm_sim::sim::{Faults, FieldType};
+use mazeswarm_sim::{Maze, MethodSpec, Record, replay_line, simulate};
+use mazeswarm_tests::golden_files;
+use proptest::prelude::*;
+use serde_json::Value;
+
+#[test]
+fn every_golden_replays_the_same_decentralized_with_perfect_communication() {
+    let files = golden_files(None);
+    assert!(files.len() > 10);
+    let mut failures = Vec::new();
+    for f in &files {
+        let team: Value = serde_json::from_str(&replay_line(f).unwrap()).unwrap();
+        let line = replay_decentralized_line(f, Comm::PERFECT).unwrap();
+        let robots: Value = serde_json::from_str(&line).unwrap();
+        for key in [
+            "name",
+            "rounds",
+            "cost",
+            "stopped",
+            "trace",
+            "goals",
+            "trace_checksum",
+            "coverage",
+            "published_efficiency",
+            "map_quality",
+            "unknown_left",
+            "unreachable_left",
+            "cycles_broken",
+            "rounds_lower_bound",
+            "gap",
+        ] {
+            if team.get(key) != robots.get(key) {
+                failures.push(format!("{}: {key} differs", f.display()));
+            }
+        }
+        let n = team["trace"][0].as_array().unwrap().len() as u64;
+        assert_eq!(robots["frames_dropped"], 0);
+        assert_eq!(robots["lapses"], 0);
+        assert_eq!(robots["bumps"], 0);
+        assert_eq!(
+            robots["rounds_simulated"],
+            team["trace"].as_array().unwrap().len()
+        );
+        if team["stopped"] == "explored" {
+            assert_eq!(robots["rounds_all_know"], team["rounds"], "{}", f.display());
+        }
+        // One report per robot and round, its first view and its final one.
+        let frames = robots["comm_frames"].as_u64().unwrap();
+        let rounds = robots["rounds_simulated"].as_u64().unwrap();
+        assert_eq!(frames, n * (rounds + 2), "{}", f.display());
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+fn spec(kind: MethodKind, seed: u64) -> MethodSpec {
+    MethodSpec {
+        kind,
+        params: Params {
+            seed,
+            ..Params::default()
+        },
+        field: FieldType::F64,
+        view_range: 2,
+        round_limit: None,
+        faults: Faults::default(),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// On random mazes, densities, team sizes and seeds, every method decentralized with
+    /// perfect communication gives the team planner's trace, rounds, cost and stop reason.
+    #[test]
+    fn perfect_communication_equals_the_team_planner(
+        size in 5usize..=17,
+        p in prop_oneof![Just(0.15), Just(0.85), 0.0..=1.0f64],
+        agents in 1usize..=8,
+        seed in any::<u64>(),
+    ) {
+        let (maze, starts) = Maze::generate(size, p, agents.min(3 + size / 4), seed).unwrap();
+        for kind in MethodKind::EVERY {
+            let s = spec(kind, seed);
+            let team = simulate(&maze, &starts, &s, Record::default()).unwrap();
+            let d = simulate_decentralized(&maze, &starts, &s, Record::default(), Comm::PERFECT)
+                .unwrap();
+            prop_assert_eq!(&team.trace_checksum, &d.run.trace_checksum, "{}", kind);
+            prop_assert_eq!(team.rounds, d.run.rounds, "{}", kind);
+            prop_assert_eq!(team.cost, d.run.cost, "{}", kind);
+            prop_assert_eq!(team.stopped, d.run.stopped, "{}", kind);
+            prop_assert_eq!(d.comm.frames_dropped, 0);
+        }
+    }
+}
+
+#[test]
+fn with_range_1_every_run_ends_and_all_know_no_sooner_than_the_union() {
+    for kind in MethodKind::EVERY {
+        for p in [0.85, 0.15] {
+            for seed in 1..=3u64 {
+                let (maze, starts) = Maze::generate(15, p, 4, seed).unwrap();
+                let s = spec(kind, seed);
+                let d = simulate_decentralized(
+                    &maze,
+                    &starts,
+                    &s,
+                    Record::default(),
+                    Comm::range(Some(1)),
+                )
+                .unwrap();
+                let what = format!("{kind} p {p} seed {seed}: {:?}", d.comm);
+                assert!(d.comm.rounds_simulated <= 10 * 225 + 101, "{what}");
+                assert!(d.comm.robot_stops.iter().all(|s| *s != "none"), "{what}");
+                if let Some(all) = d.comm.rounds_all_know {
+                    assert!(all >= d.run.rounds, "{what}");
+                    assert_eq!(d.run.stopped, StopReason::Explored, "{what}");
+                }
+                assert!(d.comm.comm_frames > 0);
+                assert!(d.comm.cost_all >= d.run.cost);
+            }
+        }
+    }
+}
+
+#[test]
+fn with_a_lossy_short_radio_every_run_ends() {
+    for kind in [MethodKind::CuNew, MethodKind::Nf, MethodKind::Hedac] {
+        for seed in 1..=3u64 {
+            let (maze, starts) = Maze::generate(15, 0.85, 6, seed).unwrap();
+            let comm = Comm {
+                range: Some(3),
+                loss: 0.3,
+                expiry: None,
+            };
+            let d =
+                simulate_decentralized(&maze, &starts, &spec(kind, seed), Record::default(), comm)
+                    .unwrap();
+            assert!(d.comm.frames_dropped > 0, "{kind} seed {seed}");
+            assert!(
+                d.comm.robot_stops.iter().all(|s| *s != "none"),
+                "{kind} seed {seed}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_robot_for_15x15_and_10_agents_fits_in_2_kib() {
+    let size = size_of::<Robot<225, 10, CuNew>>();
+    println!("size_of::<Robot<225, 10, CuNew>>() = {size} bytes");
+    assert!(size <= 2048, "{size}");
+}
