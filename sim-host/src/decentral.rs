@@ -1,5 +1,5 @@
 //! Decentralized runs (docs/decentralized.md): every robot plans on its own
-//! [`Robot`](mazeswarm_core::robot::Robot), and the host is only the world — the true maze,
+//! [`Robot`], and the host is only the world — the true maze,
 //! where the robots really are, and the radio that carries their reports within a range and
 //! may drop them.
 //!

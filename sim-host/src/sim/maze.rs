@@ -21,7 +21,7 @@ pub struct Maze {
 }
 
 impl Maze {
-    /// From rows of `#` and `.` (already checked, as a [`Scenario`]'s are).
+    /// From rows of `#` and `.` (already checked, as a [`Scenario`](crate::Scenario)'s are).
     pub fn from_rows(rows: &[String]) -> Maze {
         let cols = rows.first().map_or(0, |r| r.len());
         let free = rows

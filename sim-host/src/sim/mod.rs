@@ -3,7 +3,7 @@
 //!
 //! - [`maze`]: the maze as owned data and the generator;
 //! - [`tier`]: the capacity tiers and the one place a method is built from its kind;
-//! - [`drive`](mod@drive): the round loop of a run;
+//! - `drive`: the round loop of a run;
 //! - [`view`]: the per-round hook, the team's state as data, the map as text.
 
 mod drive;

@@ -2,7 +2,7 @@
 //! nothing that runs.
 //!
 //! The binary lives in `src/bin/mazeswarm/` rather than beside the library in `src/`: its
-//! modules (this one, the value parsers in [`parse`](crate::parse), and one module per
+//! modules (this one, the value parsers in [`parse`], and one module per
 //! command body: `run`, `replay`, `maze`, `sweep`, `merge`, `report`, `bench`) are the
 //! program's, not the library's, and `src/` keeps only what `mazeswarm_sim` exports. As in
 //! ripgrep's `crates/core/flags/`, the definition stays apart from what runs it: `main`
@@ -99,6 +99,8 @@ pub(crate) struct ReplayArgs {
     pub(crate) render: bool,
     #[command(flatten)]
     pub(crate) gif: GifArgs,
+    #[command(flatten)]
+    pub(crate) comm: CommArgs,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -284,7 +286,34 @@ pub(crate) struct RunArgs {
     #[command(flatten)]
     pub(crate) energy: EnergyArg,
     #[command(flatten)]
+    pub(crate) comm: CommArgs,
+    #[command(flatten)]
     pub(crate) gif: GifArgs,
+}
+
+/// One planner per robot, each with its own map, talking over a radio (docs/decentralized.md).
+#[derive(Args, Debug, Clone, Copy)]
+pub(crate) struct CommArgs {
+    /// Run decentralized: every robot its own planner and map, sharing what it learns by
+    /// radio (with perfect communication it decides exactly as the team planner).
+    #[arg(long)]
+    pub(crate) decentralized: bool,
+    /// Radio range in cells (Manhattan distance at send time; walls do not block), or `inf`;
+    /// implies --decentralized. Default: inf.
+    #[arg(long, value_name = "R|inf", value_parser = parse::comm_range)]
+    pub(crate) comm_range: Option<parse::Range>,
+}
+
+impl CommArgs {
+    /// The radio, if the run is decentralized.
+    pub(crate) fn comm(&self) -> Option<mazeswarm_sim::decentral::Comm> {
+        match self.comm_range {
+            Some(parse::Range(range)) => Some(mazeswarm_sim::decentral::Comm::range(range)),
+            None => self
+                .decentralized
+                .then_some(mazeswarm_sim::decentral::Comm::PERFECT),
+        }
+    }
 }
 
 #[derive(Args, Debug, Clone, Copy)]

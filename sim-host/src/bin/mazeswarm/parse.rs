@@ -97,3 +97,20 @@ pub(crate) fn alpha(s: &str) -> Result<f64, String> {
         Err(e) => Err(e.to_string()),
     }
 }
+
+/// A radio range: cells, or `None` for infinite.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Range(pub(crate) Option<u32>);
+
+/// `--comm-range`: a whole number of cells, or `inf`.
+pub(crate) fn comm_range(s: &str) -> Result<Range, String> {
+    if s.trim() == "inf" {
+        return Ok(Range(None));
+    }
+    match s.trim().parse::<u32>() {
+        Ok(r) => Ok(Range(Some(r))),
+        Err(_) => Err(format!(
+            "{s:?} is not a range: give a whole number of cells or inf"
+        )),
+    }
+}

@@ -19,6 +19,32 @@ pub(crate) fn replay(a: &ReplayArgs) -> anyhow::Result<ExitCode> {
             files.len()
         );
     }
+    if let Some(comm) = a.comm.comm() {
+        if a.render || a.gif.gif.is_some() {
+            anyhow::bail!("--render and --gif do not work with a decentralized replay yet");
+        }
+        let mut failed = false;
+        let mut out = std::io::stdout().lock();
+        for f in files {
+            match mazeswarm_sim::decentral::replay_decentralized_line(f, comm) {
+                Ok(l) => {
+                    if writeln!(out, "{l}").is_err() {
+                        return Ok(ExitCode::from(2));
+                    }
+                }
+                Err(e) => {
+                    let _ = out.flush();
+                    eprintln!("mazeswarm: {}: {e}", f.display());
+                    failed = true;
+                }
+            }
+        }
+        return Ok(if failed {
+            ExitCode::from(2)
+        } else {
+            ExitCode::SUCCESS
+        });
+    }
     let mut gif = a.gif.writer()?;
     let mut text = a.render.then(|| output::text_frames(true));
     let mut failed = false;

@@ -52,6 +52,9 @@ pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         }
     }
 
+    if let Some(comm) = a.comm.comm() {
+        return run_decentralized(&a, &maze, &starts, &spec, comm);
+    }
     if a.gif.gif.is_some() {
         mazeswarm_sim::gif::image_size(maze.rows, maze.cols, a.gif.gif_cell)?;
     }
@@ -127,6 +130,61 @@ pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     println!(
         "exploration time {:.6} s  (planning / agents x rounds)",
         r.exploration_time_s
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `run --decentralized` / `--comm-range`: one planner per robot.
+fn run_decentralized(
+    a: &RunArgs,
+    maze: &Maze,
+    starts: &[(usize, usize)],
+    spec: &MethodSpec,
+    comm: mazeswarm_sim::decentral::Comm,
+) -> anyhow::Result<ExitCode> {
+    if a.render || a.gif.gif.is_some() || a.faults.fail.is_some() || a.faults.loss_prob > 0.0 {
+        anyhow::bail!(
+            "--render, --gif, --fail and --loss-prob do not work with a decentralized run yet"
+        );
+    }
+    let mut r = mazeswarm_sim::decentral::simulate_decentralized(
+        maze,
+        starts,
+        spec,
+        Record::default(),
+        comm,
+    )?;
+    r.run = r
+        .run
+        .priced(&a.energy.energy.model())
+        .bounded(mazeswarm_sim::bound::of(maze, starts, spec.view_range));
+    if a.json {
+        println!("{}", serde_json::to_string(&r)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let (run, c) = (&r.run, &r.comm);
+    let range = c.comm_range.map_or("inf".to_owned(), |r| r.to_string());
+    println!(
+        "method {}  maze {}x{}  agents {}  decentralized, radio range {range}",
+        a.method,
+        maze.rows,
+        maze.cols,
+        starts.len()
+    );
+    println!("stopped          {}", run.stopped);
+    println!(
+        "rounds           {}  (the union of the robots' maps complete)",
+        run.rounds
+    );
+    match c.rounds_all_know {
+        Some(n) => println!("rounds_all_know  {n}  (every robot's own map complete)"),
+        None => println!("rounds_all_know  -  (some robot's map never completed)"),
+    }
+    println!("cost             {}", run.cost);
+    println!("coverage         {:.4}", run.coverage);
+    println!(
+        "radio            {} frames sent, {} cells carried, {} dropped",
+        c.comm_frames, c.comm_cells, c.frames_dropped
     );
     Ok(ExitCode::SUCCESS)
 }
