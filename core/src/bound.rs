@@ -2,7 +2,7 @@
 //! knowing the maze in advance (docs/lower-bound.md states and proves them).
 //!
 //! Every interior cell, free or wall, must become known, and a cell becomes known only when
-//! an agent senses it (SPEC section 2) from a free cell it has reached; the outer ring is known
+//! an agent senses it (docs/model.md §2) from a free cell it has reached; the outer ring is known
 //! from the start. `V(x)`, the *viewpoints* of `x`, are the free cells from which `x` is seen
 //! on the true maze: `x` itself if free, and along each of the eight rays from `x` the cells
 //! `1..=R` steps away up to (not including) the first wall — sight is symmetric between two
