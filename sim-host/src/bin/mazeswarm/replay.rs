@@ -19,31 +19,9 @@ pub(crate) fn replay(a: &ReplayArgs) -> anyhow::Result<ExitCode> {
             files.len()
         );
     }
-    if let Some(comm) = a.comm.comm() {
-        if a.render || a.gif.gif.is_some() {
-            anyhow::bail!("--render and --gif do not work with a decentralized replay yet");
-        }
-        let mut failed = false;
-        let mut out = std::io::stdout().lock();
-        for f in files {
-            match mazeswarm_sim::decentral::replay_decentralized_line(f, comm) {
-                Ok(l) => {
-                    if writeln!(out, "{l}").is_err() {
-                        return Ok(ExitCode::from(2));
-                    }
-                }
-                Err(e) => {
-                    let _ = out.flush();
-                    eprintln!("mazeswarm: {}: {e}", f.display());
-                    failed = true;
-                }
-            }
-        }
-        return Ok(if failed {
-            ExitCode::from(2)
-        } else {
-            ExitCode::SUCCESS
-        });
+    let comm = a.comm.comm();
+    if comm.is_some() && (a.render || a.gif.gif.is_some()) {
+        anyhow::bail!("--render and --gif do not work with a decentralized replay yet");
     }
     let mut gif = a.gif.writer()?;
     let mut text = a.render.then(|| output::text_frames(true));
@@ -63,7 +41,11 @@ pub(crate) fn replay(a: &ReplayArgs) -> anyhow::Result<ExitCode> {
         } else {
             None
         };
-        match replay_line_with(f, hook) {
+        let line = match comm {
+            Some(c) => mazeswarm_sim::decentral::replay_decentralized_line(f, c),
+            None => replay_line_with(f, hook),
+        };
+        match line {
             Ok(l) => {
                 if writeln!(out, "{l}").is_err() {
                     // stdout is gone (a closed pipe): nobody to tell.
