@@ -168,34 +168,8 @@ pub fn section(
          their maze. 1 would be optimal.\n"
     );
     for &size in &cfg.sizes {
-        let panels: Vec<plot::Panel> = cfg
-            .obstacle_probs
-            .iter()
-            .map(|&p| {
-                let lines = cfg
-                    .variants
-                    .iter()
-                    .map(|v| {
-                        let pts = cfg
-                            .agents
-                            .iter()
-                            .filter_map(|&a| {
-                                find(
-                                    sum,
-                                    v,
-                                    &Group { size, p, agents: a },
-                                    crate::metric::Metric::Gap,
-                                )
-                                .map(|s| (a as f64, s.mean, s.ci95_low, s.ci95_high))
-                            })
-                            .collect();
-                        (label(cfg, v), pts)
-                    })
-                    .filter(|l: &plot::Line| !l.1.is_empty())
-                    .collect();
-                (format!("p = {p}"), lines)
-            })
-            .collect();
+        let panels =
+            crate::report::figures::metric_panels(cfg, sum, size, crate::metric::Metric::Gap);
         if panels.iter().all(|p| p.1.is_empty()) {
             continue;
         }

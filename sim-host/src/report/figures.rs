@@ -9,6 +9,38 @@ use crate::plot;
 use crate::stats::{CopelandRow, Metric, SummaryRow, find};
 use crate::sweep::{Group, SweepConfig, SweepError, Variant};
 
+/// A metric against agents on `size`x`size` mazes: a panel per obstacle probability, a line
+/// per variant with each point's mean and 95% interval (variants without data left out).
+pub fn metric_panels(
+    cfg: &SweepConfig,
+    sum: &[SummaryRow],
+    size: usize,
+    metric: Metric,
+) -> Vec<plot::Panel> {
+    cfg.obstacle_probs
+        .iter()
+        .map(|&p| {
+            let lines = cfg
+                .variants
+                .iter()
+                .map(|v| {
+                    let pts = cfg
+                        .agents
+                        .iter()
+                        .filter_map(|&a| {
+                            find(sum, v, &Group { size, p, agents: a }, metric)
+                                .map(|s| (a as f64, s.mean, s.ci95_low, s.ci95_high))
+                        })
+                        .collect();
+                    (label(cfg, v), pts)
+                })
+                .filter(|l: &plot::Line| !l.1.is_empty())
+                .collect();
+            (format!("p = {p}"), lines)
+        })
+        .collect()
+}
+
 /// Draws the figures of every size: each ranked metric against agents, the Copeland points,
 /// and for a lambda sweep rounds against lambda.
 pub fn draw(
@@ -20,29 +52,7 @@ pub fn draw(
     let mut figs = Vec::new();
     for &size in &cfg.sizes {
         for &metric in Metric::ranked() {
-            let panels: Vec<plot::Panel> = cfg
-                .obstacle_probs
-                .iter()
-                .map(|&p| {
-                    let lines = cfg
-                        .variants
-                        .iter()
-                        .map(|v| {
-                            let pts = cfg
-                                .agents
-                                .iter()
-                                .filter_map(|&a| {
-                                    find(sum, v, &Group { size, p, agents: a }, metric)
-                                        .map(|s| (a as f64, s.mean, s.ci95_low, s.ci95_high))
-                                })
-                                .collect();
-                            (label(cfg, v), pts)
-                        })
-                        .filter(|l: &plot::Line| !l.1.is_empty())
-                        .collect();
-                    (format!("p = {p}"), lines)
-                })
-                .collect();
+            let panels = metric_panels(cfg, sum, size, metric);
             if panels.iter().all(|p| p.1.is_empty()) {
                 continue;
             }
