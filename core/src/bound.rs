@@ -37,6 +37,10 @@ const NEEDED: u8 = 1;
 const TERMINAL: u8 = 2;
 /// Flag: the terminal is in the spanning tree (Prim).
 const IN_TREE: u8 = 4;
+/// Flag: the terminal is in the set of the spanning tree being built.
+const IN_SET: u8 = 16;
+/// Flag: the cell is seen from few places (at most `range + 1` viewpoints: a dead end).
+const HARD: u8 = 8;
 
 /// Scratch memory of [`lower_bound`]: a few words per cell of capacity `CELLS`.
 #[derive(Clone, Debug)]
@@ -137,24 +141,90 @@ impl fmt::Display for BoundError {
 
 /// Calls `visit` on every viewpoint of `x`: the free cells from which an agent sees `x` with
 /// view range `range` on the true maze.
+///
+/// Walks the rays by index (no division per step): [`lower_bound`] checks first that the
+/// outer ring is walls, so a ray from any cell stops at a wall before it could leave the
+/// grid; an index outside it still ends the ray, as a wall would.
 fn for_each_viewpoint<const CELLS: usize>(
     grid: &Grid<CELLS>,
     x: Cell,
     range: u8,
     mut visit: impl FnMut(Cell),
 ) {
-    let dims = grid.dims();
     if grid.is_free(x) {
         visit(x);
     }
+    let cols = grid.dims().cols() as isize;
     for dir in Dir::RAYS {
-        for k in 1..=usize::from(range) {
+        let (dr, dc) = dir.delta();
+        let delta = isize::from(dr) * cols + isize::from(dc);
+        let mut i = x.index() as isize;
+        for _ in 0..range {
             // An agent at q sees x along the opposite ray when every cell between is free.
-            match dims.offset(x, dir, k) {
-                Some(q) if grid.is_free(q) => visit(q),
+            i += delta;
+            match u16::try_from(i) {
+                Ok(q) if grid.is_free(Cell(q)) => visit(Cell(q)),
                 _ => break,
             }
         }
+    }
+}
+
+/// Calls `visit` on every cell seen from the free cell `q` (the cells of which `q` is a
+/// viewpoint): `q` and, along each ray, the cells up to and including the first wall.
+fn for_each_seen<const CELLS: usize>(
+    grid: &Grid<CELLS>,
+    q: Cell,
+    range: u8,
+    mut visit: impl FnMut(usize),
+) {
+    visit(q.index());
+    let cols = grid.dims().cols() as isize;
+    for dir in Dir::RAYS {
+        let (dr, dc) = dir.delta();
+        let delta = isize::from(dr) * cols + isize::from(dc);
+        let mut i = q.index() as isize;
+        for _ in 0..range {
+            i += delta;
+            let Ok(x) = u16::try_from(i) else {
+                break;
+            };
+            visit(usize::from(x));
+            if !grid.is_free(Cell(x)) {
+                break;
+            }
+        }
+    }
+}
+
+/// Lowers `key` of every cell with `flags & mask == want` to its distance to a viewpoint
+/// (the `dist` of the cells in `queue`, which a search just reached): the same as taking
+/// [`to_viewpoints`] of every such cell, but visiting only the cells reached.
+fn lower_keys<const CELLS: usize>(
+    grid: &Grid<CELLS>,
+    range: u8,
+    s: &mut BoundScratch<CELLS>,
+    mask: u8,
+    want: u8,
+) {
+    let BoundScratch {
+        dist,
+        key,
+        flags,
+        queue,
+        ..
+    } = s;
+    for &q in queue.iter() {
+        let Some(&dq) = dist.get(usize::from(q)) else {
+            continue;
+        };
+        for_each_seen(grid, Cell(q), range, |x| {
+            if let (Some(&f), Some(k)) = (flags.get(x), key.get_mut(x)) {
+                if f & mask == want && dq < *k {
+                    *k = dq;
+                }
+            }
+        });
     }
 }
 
@@ -169,15 +239,20 @@ fn to_viewpoints<const CELLS: usize>(grid: &Grid<CELLS>, x: Cell, range: u8, dis
     best
 }
 
-/// Breadth-first distances through the free cells of the true maze from several sources.
+/// Breadth-first distances through the free cells of the true maze from several sources,
+/// exact below `limit` ([`INF`] for no limit); cells at `limit` or farther keep [`INF`]. The
+/// queue ends holding every cell reached, in order of distance.
 fn grid_bfs<const CELLS: usize>(
     grid: &Grid<CELLS>,
     dist: &mut [u16],
     queue: &mut Vec<u16, CELLS>,
+    limit: u16,
     mut sources: impl FnMut(&mut dyn FnMut(Cell)),
 ) {
     let dims = grid.dims();
     let n = dims.len().min(dist.len());
+    // Below u16::MAX cells (a Cell is a u16 index), so this fits.
+    let cols = dims.cols() as u16;
     dist[..n].fill(INF);
     queue.clear();
     sources(&mut |s: Cell| {
@@ -196,13 +271,23 @@ fn grid_bfs<const CELLS: usize>(
         let Some(&d) = dist.get(c.index()) else {
             continue;
         };
-        for dir in Dir::SNEW {
-            if let Some(nb) = dims.step(c, dir) {
-                if let Some(slot) = dist.get_mut(nb.index()) {
-                    if *slot == INF && grid.is_free(nb) {
-                        *slot = d.saturating_add(1);
-                        let _ = queue.push(nb.0);
-                    }
+        let next = d.saturating_add(1);
+        if next >= limit {
+            continue;
+        }
+        // A queued cell is free, so interior (the ring is walls): its four neighbours are
+        // inside the grid, and an index that is not still reads as a wall.
+        for nb in [
+            i.wrapping_add(cols),
+            i.wrapping_sub(cols),
+            i.wrapping_add(1),
+            i.wrapping_sub(1),
+        ] {
+            let nb = Cell(nb);
+            if let Some(slot) = dist.get_mut(nb.index()) {
+                if *slot == INF && grid.is_free(nb) {
+                    *slot = next;
+                    let _ = queue.push(nb.0);
                 }
             }
         }
@@ -228,7 +313,7 @@ fn spanning_tree<const CELLS: usize>(
     for &t in &s.terminals[..k] {
         let i = usize::from(t);
         s.key[i] = s.dmin[i];
-        s.flags[i] &= !IN_TREE;
+        s.flags[i] = (s.flags[i] & !IN_TREE) | IN_SET;
     }
     let mut tree = 0u64;
     for _ in 0..k {
@@ -244,15 +329,21 @@ fn spanning_tree<const CELLS: usize>(
         };
         tree += u64::from(w);
         s.flags[x.index()] |= IN_TREE;
-        grid_bfs(grid, &mut s.dist, &mut s.queue, |push| {
+        // Only distances below the largest key left can lower one.
+        let limit = s.terminals[..k]
+            .iter()
+            .map(|&t| usize::from(t))
+            .filter(|&i| s.flags[i] & IN_TREE == 0)
+            .map(|i| s.key[i])
+            .max()
+            .unwrap_or(0);
+        grid_bfs(grid, &mut s.dist, &mut s.queue, limit, |push| {
             for_each_viewpoint(grid, x, range, &mut *push)
         });
-        for &t in &s.terminals[..k] {
-            let i = usize::from(t);
-            if s.flags[i] & IN_TREE == 0 {
-                s.key[i] = s.key[i].min(to_viewpoints(grid, Cell(t), range, &s.dist));
-            }
-        }
+        lower_keys(grid, range, s, IN_SET | IN_TREE, IN_SET);
+    }
+    for &t in &s.terminals[..k] {
+        s.flags[usize::from(t)] &= !(IN_SET | IN_TREE);
     }
     tree
 }
@@ -292,7 +383,7 @@ pub fn lower_bound<const CELLS: usize>(
     let agents = starts.len();
 
     // D(x) for every needed cell: one search from all starts at once.
-    grid_bfs(grid, &mut s.dist, &mut s.queue, |push| {
+    grid_bfs(grid, &mut s.dist, &mut s.queue, INF, |push| {
         for &c in starts {
             push(c);
         }
@@ -305,7 +396,11 @@ pub fn lower_bound<const CELLS: usize>(
             s.dmin[i] = 0;
             continue;
         }
-        s.flags[i] = NEEDED;
+        s.flags[i] = if viewpoints(grid, c, range) <= usize::from(range) + 1 {
+            NEEDED | HARD
+        } else {
+            NEEDED
+        };
         let d = to_viewpoints(grid, c, range, &s.dist);
         if d == INF {
             let (row, col) = dims.coords(c);
@@ -319,6 +414,7 @@ pub fn lower_bound<const CELLS: usize>(
     // Farthest-point insertion of the terminals; the pigeonhole bound over the first A + 1.
     s.terminals.clear();
     let mut pigeon = u32::MAX;
+    let mut max_key = sight;
     while s.terminals.len() < max_terminals {
         // Cells seen from few places first (dead ends): they make the tree's edges long.
         let mut pick: Option<(Cell, u16)> = None;
@@ -328,7 +424,7 @@ pub fn lower_bound<const CELLS: usize>(
                 if s.flags[i] & (NEEDED | TERMINAL) == NEEDED
                     && s.key[i] > 0
                     && pick.is_none_or(|(_, k)| s.key[i] > k)
-                    && (!hard_only || viewpoints(grid, c, range) <= usize::from(range) + 1)
+                    && (!hard_only || s.flags[i] & HARD != 0)
                 {
                     pick = Some((c, s.key[i]));
                 }
@@ -344,17 +440,22 @@ pub fn lower_bound<const CELLS: usize>(
         if s.terminals.push(x.0).is_err() {
             break;
         }
-        let dist = &mut s.dist;
-        grid_bfs(grid, dist, &mut s.queue, |push| {
+        // Only distances below the largest key can lower one, but the pigeonhole pairs of
+        // the first A + 1 terminals need them all.
+        let pigeon_set = s.terminals.len() <= agents + 1;
+        let limit = if pigeon_set { INF } else { max_key };
+        grid_bfs(grid, &mut s.dist, &mut s.queue, limit, |push| {
             for_each_viewpoint(grid, x, range, &mut *push)
         });
-        for c in dims.cells() {
-            let i = c.index();
-            if s.flags[i] & (NEEDED | TERMINAL) == NEEDED {
-                s.key[i] = s.key[i].min(to_viewpoints(grid, c, range, &s.dist));
-            }
-        }
-        if s.terminals.len() <= agents + 1 {
+        lower_keys(grid, range, s, NEEDED | TERMINAL, NEEDED);
+        max_key = dims
+            .cells()
+            .map(|c| c.index())
+            .filter(|&i| s.flags[i] & (NEEDED | TERMINAL) == NEEDED)
+            .map(|i| s.key[i])
+            .max()
+            .unwrap_or(0);
+        if pigeon_set {
             let dx = s.dmin[x.index()];
             for &t in &s.terminals[..s.terminals.len() - 1] {
                 let t = Cell(t);
