@@ -24,10 +24,12 @@
 //! assert!(robot.map().is_complete());
 //! ```
 
+pub mod link;
 pub mod message;
 
 use heapless::Vec;
 
+pub use link::{Heard, Link, LinkStats};
 pub use message::{MAX_LEARNED, MAX_VIEW_RANGE, Report};
 
 use crate::error::SetupError;
@@ -540,6 +542,12 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
                         .is_some_and(|m| m.standing != Standing::Lapsed))
         });
         self.replica.mark_occupied(cell, held);
+    }
+
+    /// Merges cells a teammate sent outside its turns (a catch-up answer): knowledge only,
+    /// a cell already known keeps its value. Returns how many were new.
+    pub fn learn_cells(&mut self, cells: &[(Cell, Terrain)]) -> usize {
+        self.replica.learn_reported(cells)
     }
 
     /// This robot's index in the team.

@@ -35,7 +35,9 @@ fuzz_target!(|data: &[u8]| {
         if let Ok(Some(m)) = rx.receive(frame) {
             check(&m, dims);
             match m {
-                Message::Update { delta, .. } | Message::CatchUp { delta, .. } => {
+                Message::Update { delta, .. }
+                | Message::CatchUp { delta, .. }
+                | Message::Final { delta, .. } => {
                     let _ = wire::apply(&mut map, &delta);
                 }
                 Message::Digest { digest, .. } => {

@@ -17,7 +17,7 @@ use mazeswarm_core::methods::Params;
 use mazeswarm_core::{MethodKind, StopReason};
 
 use crate::scenario::Scenario;
-use crate::sim::{FieldType, Maze, MethodSpec, Record, replay, simulate};
+use crate::sim::{FieldType, Maze, MethodSpec, Record, simulate};
 
 /// A clock for the benchmarks: CPU time of this process where available, else wall time.
 #[derive(Clone, Copy, Debug)]
@@ -84,9 +84,17 @@ pub fn time_goldens(dir: &Path, repeats: u32) -> anyhow::Result<Vec<GoldenTiming
             .and_then(|e| e.get("reference_wall_s"))
             .and_then(|v| v.as_f64())
             .unwrap_or(f64::NAN);
+        // The exploration as `replay` runs it (trace and goals recorded), without the lower
+        // bound that `replay` adds to its result: that is not the published code's work.
+        let maze = Maze::from_rows(&s.maze);
+        let spec = MethodSpec::of(&s);
         let t = Clock::now();
         for _ in 0..repeats.max(1) {
-            replay(&s).with_context(|| f.display().to_string())?;
+            let record = Record {
+                trace: true,
+                on_round: None,
+            };
+            simulate(&maze, &s.starts, &spec, record).with_context(|| f.display().to_string())?;
         }
         out.push(GoldenTiming {
             name: s.name.clone(),

@@ -9,7 +9,7 @@
 use std::time::Instant;
 
 use fixed::types::I16F16;
-use mazeswarm_core::energy::{EnergyModel, Odometry};
+use mazeswarm_core::energy::{Activity, EnergyModel, Odometry};
 use mazeswarm_core::grid::{Dims, Dir, Grid, Terrain};
 use mazeswarm_core::methods::{CuBso, CuJgr, CuMnm, CuNew, CuZone, FloodFill, Hedac, Nf};
 use mazeswarm_core::robot::{DEFAULT_EXPIRY, Report, Robot, RobotConfig};
@@ -22,71 +22,51 @@ use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
 
+use crate::radio::Air;
 use crate::scenario::Scenario;
 use crate::sim::tier::{InTier, Tier, on_big_stack};
 use crate::sim::{FieldType, Maze, MethodSpec, Record, ReplayError, RunResult, SimError};
 
-/// The radio of a decentralized run.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Comm {
-    /// A report reaches the robots within this Manhattan distance of its sender when it is
-    /// sent (walls do not block); `None`: every robot.
-    pub range: Option<u32>,
-    /// Probability that a report does not reach a robot in range (each receiver apart),
-    /// drawn from a source seeded by the run's seed.
-    pub loss: f64,
-    /// Rounds without a report after which a teammate's claims lapse (`None`: the core's
-    /// default, [`DEFAULT_EXPIRY`]).
-    pub expiry: Option<u32>,
-}
-
-impl Comm {
-    /// Every report reaches every robot.
-    pub const PERFECT: Comm = Comm {
-        range: None,
-        loss: 0.0,
-        expiry: None,
-    };
-
-    /// Reports reach robots within `range` (`None`: all), none lost.
-    pub const fn range(range: Option<u32>) -> Comm {
-        Comm {
-            range,
-            loss: 0.0,
-            expiry: None,
-        }
-    }
-}
-
-impl Default for Comm {
-    fn default() -> Self {
-        Comm::PERFECT
-    }
-}
+pub use crate::radio::{AirStats, Comm, CommModel};
 
 /// What a decentralized run adds to a [`RunResult`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CommStats {
     /// The range (`None`: infinite).
     pub comm_range: Option<u32>,
-    /// The loss probability.
+    /// Who in range hears: `manhattan` or `los`.
+    pub comm_model: CommModel,
+    /// The largest frame, bytes.
+    pub mtu: usize,
+    /// The loss probability (per frame and receiver).
     pub comm_loss: f64,
     /// The first round after which every robot's own map was complete, counting the reports
     /// it has received by then (`None`: some robot stopped without it).
     pub rounds_all_know: Option<u32>,
-    /// Rounds simulated: until every robot had stopped.
+    /// Rounds simulated: until every robot had stopped and nothing was left to send (rounds
+    /// of catch-up messages only, in which no robot moves, are counted here but are not in
+    /// the trace).
     pub rounds_simulated: u32,
     /// Moves of all robots over the whole simulation (the result's `cost` counts up to its
     /// `rounds`).
     pub cost_all: u64,
-    /// Reports sent (each broadcast once).
+    /// Bytes of the frames sent (each broadcast once), headers and CRCs included.
+    pub comm_bytes: u64,
+    /// Frames sent (each broadcast once).
     pub comm_frames: u64,
-    /// Cells carried by the reports sent.
+    /// Cells carried by the frames sent: the follow-up paper's unit (which counts a whole
+    /// map per pair of robots in range and move, docs/paper2.md §3).
     pub comm_cells: u64,
-    /// Reports that reached a robot in range.
+    /// Frames that reached a robot in range.
     pub frames_received: u64,
-    /// Reports lost on the way to a robot in range (counted per receiver).
+    /// Frames lost on the way to a robot in range (counted per receiver).
     pub frames_dropped: u64,
+    /// Frames a receiver dropped as duplicate, stale, damaged or malformed.
+    pub frames_rejected: u64,
+    /// Digests sent: robots heard again after a gap asking what they missed.
+    pub digests: u64,
+    /// Cells robots learned from catch-up answers.
+    pub cells_caught_up: u64,
     /// Times a teammate's claims lapsed on some robot.
     pub lapses: u64,
     /// Moves the world refused because a robot was in the way.
@@ -172,12 +152,12 @@ struct Decentral<'m> {
 impl InTier for Decentral<'_> {
     type Output = Result<DecentralResult, SimError>;
 
-    fn run<const C: usize, const A: usize>(self) -> Self::Output {
-        run_in::<C, A>(self.maze, self.starts, self.spec, self.trace, self.comm)
+    fn run<const C: usize, const A: usize, const W: usize>(self) -> Self::Output {
+        run_in::<C, A, W>(self.maze, self.starts, self.spec, self.trace, self.comm)
     }
 }
 
-fn run_in<const C: usize, const A: usize>(
+fn run_in<const C: usize, const A: usize, const W: usize>(
     maze: &Maze,
     starts: &[(usize, usize)],
     spec: &MethodSpec,
@@ -224,24 +204,24 @@ fn run_in<const C: usize, const A: usize>(
         seed: p.seed,
     };
     match (spec.kind, spec.field) {
-        (MethodKind::CuNew, _) => run.go::<A, _>(|| CuNew::new(lambda)),
-        (MethodKind::Nf, _) => run.go::<A, _>(|| Nf),
+        (MethodKind::CuNew, _) => run.go::<A, W, _>(|| CuNew::new(lambda)),
+        (MethodKind::Nf, _) => run.go::<A, W, _>(|| Nf),
         (MethodKind::CuMnm, _) => {
-            run.go::<A, _>(|| CuMnm::new(Xoshiro256PlusPlus::seed_from_u64(p.seed)))
+            run.go::<A, W, _>(|| CuMnm::new(Xoshiro256PlusPlus::seed_from_u64(p.seed)))
         }
-        (MethodKind::CuJgr, _) => run.go::<A, _>(|| CuJgr::new(lambda)),
-        (MethodKind::CuBso, _) => run.go::<A, _>(CuBso::<C, A>::new),
-        (MethodKind::FloodFill, _) => run.go::<A, _>(|| FloodFill),
+        (MethodKind::CuJgr, _) => run.go::<A, W, _>(|| CuJgr::new(lambda)),
+        (MethodKind::CuBso, _) => run.go::<A, W, _>(CuBso::<C, A>::new),
+        (MethodKind::FloodFill, _) => run.go::<A, W, _>(|| FloodFill),
         (MethodKind::Hedac, FieldType::F64) => {
-            run.go::<A, _>(|| Hedac::<f64, C>::new(p.hedac_alpha, p.hedac_iterations))
+            run.go::<A, W, _>(|| Hedac::<f64, C>::new(p.hedac_alpha, p.hedac_iterations))
         }
         (MethodKind::Hedac, FieldType::F32) => {
-            run.go::<A, _>(|| Hedac::<f32, C>::new(p.hedac_alpha, p.hedac_iterations))
+            run.go::<A, W, _>(|| Hedac::<f32, C>::new(p.hedac_alpha, p.hedac_iterations))
         }
         (MethodKind::Hedac, FieldType::Fixed) => {
-            run.go::<A, _>(|| Hedac::<I16F16, C>::new(p.hedac_alpha, p.hedac_iterations))
+            run.go::<A, W, _>(|| Hedac::<I16F16, C>::new(p.hedac_alpha, p.hedac_iterations))
         }
-        (MethodKind::CuZone, _) => run.go::<A, _>(|| CuZone::<C, A>::with_lambda(lambda)),
+        (MethodKind::CuZone, _) => run.go::<A, W, _>(|| CuZone::<C, A>::with_lambda(lambda)),
     }
 }
 
@@ -253,38 +233,6 @@ struct Run<'a, const C: usize> {
     trace: bool,
     comm: Comm,
     seed: u64,
-}
-
-/// The radio: who hears a report.
-struct Radio {
-    range: Option<u32>,
-    loss: f64,
-    rng: Xoshiro256PlusPlus,
-    frames: u64,
-    cells: u64,
-    received: u64,
-    dropped: u64,
-}
-
-impl Radio {
-    fn send(&mut self, dims: &Dims, rep: Report, pos: &[Cell], inbox: &mut [Vec<Report>]) {
-        self.frames += 1;
-        self.cells += rep.learned.len() as u64;
-        let Some(&from) = pos.get(rep.sender) else {
-            return;
-        };
-        for (j, (&at, b)) in pos.iter().zip(inbox.iter_mut()).enumerate() {
-            if j == rep.sender || self.range.is_some_and(|r| dims.manhattan(from, at) > r) {
-                continue;
-            }
-            if self.loss > 0.0 && mazeswarm_core::unit_f64(&mut self.rng) < self.loss {
-                self.dropped += 1;
-            } else {
-                self.received += 1;
-                b.push(rep.clone());
-            }
-        }
-    }
 }
 
 /// True if `robot` knows every cell, counting the reports it has received and not yet
@@ -331,7 +279,7 @@ fn union_map<const C: usize, const A: usize, M: Method<C, A>>(
 }
 
 impl<const C: usize> Run<'_, C> {
-    fn go<const A: usize, M: Method<C, A>>(
+    fn go<const A: usize, const W: usize, M: Method<C, A>>(
         self,
         make: impl Fn() -> M,
     ) -> Result<DecentralResult, SimError> {
@@ -361,28 +309,27 @@ impl<const C: usize> Run<'_, C> {
             grid: self.grid,
             pos: self.starts.to_vec(),
         };
-        let mut radio = Radio {
-            range: self.comm.range,
-            loss: self.comm.loss,
-            rng: Xoshiro256PlusPlus::seed_from_u64(self.seed ^ 0x7261_6469_6f6c_6f73),
-            frames: 0,
-            cells: 0,
-            received: 0,
-            dropped: 0,
-        };
+        let mut air = Air::<A, W>::new(self.comm, n, dims, self.seed).map_err(SimError::Radio)?;
         let mut inbox: Vec<Vec<Report>> = vec![Vec::new(); n];
         let coords = |cs: &[Cell]| -> Vec<[usize; 2]> {
             cs.iter().map(|&c| [dims.row(c), dims.col(c)]).collect()
         };
         let mut planning = 0.0f64;
-        for robot in &mut robots {
+        for i in 0..n {
             let t = Instant::now();
-            let rep = match robot.start(&mut truth) {
+            let rep = match robots[i].start(&mut truth) {
                 Ok(r) => r,
                 Err(Blocked) => continue,
             };
             planning += t.elapsed().as_secs_f64();
-            radio.send(&dims, rep, &truth.pos, &mut inbox);
+            air.broadcast(
+                &truth_grid,
+                i,
+                Some(&rep),
+                &mut robots,
+                &truth.pos,
+                &mut inbox,
+            )?;
         }
         let complete = |robots: &[Box<Robot<C, A, M>>]| union_map(dims, robots).is_complete();
         let mut union_round = complete(&robots).then_some(0);
@@ -394,7 +341,10 @@ impl<const C: usize> Run<'_, C> {
         let (mut cost, mut cost_at_union) = (0u64, 0u64);
         let mut round = 0u32;
         let mut capped = false;
-        while robots.iter().any(|r| !r.is_done()) {
+        let mut talk_rounds = 0u32;
+        // Stopped robots still listen and answer digests: the simulation goes on while any
+        // robot works or has a catch-up message to send.
+        while robots.iter().any(|r| !r.is_done()) || air.any_pending(&robots) {
             if round > limit {
                 capped = true;
                 break;
@@ -414,12 +364,29 @@ impl<const C: usize> Run<'_, C> {
                 // A refused move is the robot's own business; `act` never fails on it.
                 let rep = robot.act(&mut truth).unwrap_or_default();
                 planning += t.elapsed().as_secs_f64();
-                if let Some(rep) = rep {
+                if let Some(rep) = &rep {
                     acted[i] = !rep.done;
-                    radio.send(&dims, rep, &truth.pos, &mut inbox);
+                }
+                if rep.is_some() || air.has_pending(i, &robots) {
+                    air.broadcast(
+                        &truth_grid,
+                        i,
+                        rep.as_ref(),
+                        &mut robots,
+                        &truth.pos,
+                        &mut inbox,
+                    )?;
                 }
             }
             if !acted.iter().any(|&a| a) {
+                if all_know.is_none() && robots.iter().zip(&inbox).all(|(r, b)| knows_all(r, b)) {
+                    all_know = Some(round);
+                }
+                if air.any_pending(&robots) {
+                    // A round of messages only: the robots stand still, off the trace.
+                    talk_rounds += 1;
+                    continue;
+                }
                 break;
             }
             let moved = before
@@ -445,6 +412,7 @@ impl<const C: usize> Run<'_, C> {
             cost_at_union = cost;
         }
         let sim_rounds = positions.len() as u32;
+        let rounds_simulated = sim_rounds + talk_rounds;
         // Rounds as the team planner counts them: the union's completion, or when the last
         // robot's planner stopped.
         let last = robots
@@ -501,7 +469,12 @@ impl<const C: usize> Run<'_, C> {
         let (lapses, bumps) = stats.fold((0u64, 0u64), |(l, b), s| {
             (l + u64::from(s.lapses), b + u64::from(s.bumps))
         });
-        let activity = odo.activity();
+        let on_air = air.stats();
+        let activity = Activity {
+            radio_tx_bytes: on_air.bytes,
+            radio_rx_bytes: on_air.bytes_received,
+            ..odo.activity()
+        };
         let run = RunResult {
             method: kind.name(),
             rounds,
@@ -535,14 +508,20 @@ impl<const C: usize> Run<'_, C> {
         };
         let comm = CommStats {
             comm_range: self.comm.range,
+            comm_model: self.comm.model,
+            mtu: self.comm.mtu,
             comm_loss: self.comm.loss,
             rounds_all_know: all_know,
-            rounds_simulated: sim_rounds,
+            rounds_simulated,
             cost_all: cost,
-            comm_frames: radio.frames,
-            comm_cells: radio.cells,
-            frames_received: radio.received,
-            frames_dropped: radio.dropped,
+            comm_bytes: on_air.bytes,
+            comm_frames: on_air.frames,
+            comm_cells: on_air.cells,
+            frames_received: on_air.received,
+            frames_dropped: on_air.dropped,
+            frames_rejected: on_air.rejected,
+            digests: on_air.digests,
+            cells_caught_up: on_air.cells_caught_up,
             lapses,
             bumps,
             robot_stops: robots

@@ -11,6 +11,7 @@ pub mod energy;
 pub mod gif;
 pub mod lambda;
 pub mod metric;
+pub mod radio;
 pub mod scenario;
 pub mod sim;
 

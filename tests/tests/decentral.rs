@@ -4,6 +4,7 @@
 
 use mazeswarm_core::methods::{CuNew, Params};
 use mazeswarm_core::robot::Robot;
+use mazeswarm_core::wire;
 use mazeswarm_core::{MethodKind, StopReason};
 use mazeswarm_sim::decentral::{Comm, replay_decentralized_line, simulate_decentralized};
 use mazeswarm_sim::sim::{Faults, FieldType};
@@ -17,9 +18,17 @@ fn every_golden_replays_the_same_decentralized_with_perfect_communication() {
     let files = golden_files(None);
     assert!(files.len() > 10);
     let mut failures = Vec::new();
-    for f in &files {
+    // At the default MTU every report is one frame; at the smallest, several.
+    for (f, mtu) in files
+        .iter()
+        .flat_map(|f| [(f, wire::DEFAULT_MTU), (f, wire::MIN_MTU)])
+    {
         let team: Value = serde_json::from_str(&replay_line(f).unwrap()).unwrap();
-        let line = replay_decentralized_line(f, Comm::PERFECT).unwrap();
+        let comm = Comm {
+            mtu,
+            ..Comm::PERFECT
+        };
+        let line = replay_decentralized_line(f, comm).unwrap();
         let robots: Value = serde_json::from_str(&line).unwrap();
         for key in [
             "name",
@@ -46,17 +55,35 @@ fn every_golden_replays_the_same_decentralized_with_perfect_communication() {
         assert_eq!(robots["frames_dropped"], 0);
         assert_eq!(robots["lapses"], 0);
         assert_eq!(robots["bumps"], 0);
-        assert_eq!(
-            robots["rounds_simulated"],
-            team["trace"].as_array().unwrap().len()
-        );
+        let trace_rounds = team["trace"].as_array().unwrap().len() as u64;
+        let simulated = robots["rounds_simulated"].as_u64().unwrap();
+        if team["stopped"] == "explored" {
+            assert_eq!(simulated, trace_rounds, "{}", f.display());
+        } else {
+            assert!(simulated >= trace_rounds, "{}", f.display());
+        }
         if team["stopped"] == "explored" {
             assert_eq!(robots["rounds_all_know"], team["rounds"], "{}", f.display());
         }
-        // One report per robot and round, its first view and its final one.
+        // One report per robot and round, its first view and its final one; every frame is
+        // at most the MTU. No gaps, so no catch-up, but a robot that stops without knowing
+        // its whole map asks (a one-frame digest of a 15x15 map), and learns nothing.
         let frames = robots["comm_frames"].as_u64().unwrap();
-        let rounds = robots["rounds_simulated"].as_u64().unwrap();
-        assert_eq!(frames, n * (rounds + 2), "{}", f.display());
+        let bytes = robots["comm_bytes"].as_u64().unwrap();
+        let rounds = trace_rounds;
+        let digests = robots["digests"].as_u64().unwrap();
+        if team["stopped"] == "explored" {
+            assert_eq!(digests, 0, "{}", f.display());
+        }
+        if mtu == wire::DEFAULT_MTU {
+            assert_eq!(frames, n * (rounds + 2) + digests, "{}", f.display());
+        } else {
+            assert!(frames > n * (rounds + 2), "{}", f.display());
+        }
+        assert!(bytes <= frames * mtu as u64 && bytes >= frames * 10);
+        assert_eq!(robots["cells_caught_up"], 0);
+        assert_eq!(robots["frames_rejected"], 0);
+        assert_eq!(robots["frames_received"], frames * (n - 1));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -137,9 +164,8 @@ fn with_a_lossy_short_radio_every_run_ends() {
         for seed in 1..=3u64 {
             let (maze, starts) = Maze::generate(15, 0.85, 6, seed).unwrap();
             let comm = Comm {
-                range: Some(3),
                 loss: 0.3,
-                expiry: None,
+                ..Comm::range(Some(3))
             };
             let d =
                 simulate_decentralized(&maze, &starts, &spec(kind, seed), Record::default(), comm)

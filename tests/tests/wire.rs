@@ -302,6 +302,10 @@ fn hand_built_messages_roundtrip() {
             delta,
         },
         Message::CatchUp { to: 3, delta },
+        Message::Final {
+            state: State { pos: c, goal: c },
+            delta,
+        },
         Message::Update {
             state: State { pos: c, goal: c },
             delta: Delta::EMPTY,

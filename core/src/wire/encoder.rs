@@ -134,7 +134,20 @@ impl Encoder {
         dirty: &mut DirtySet<W>,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
-        self.encode_cells(round, Some(state), 0, map, dirty, out)
+        self.encode_cells(round, Cells::Update(state), map, dirty, out)
+    }
+
+    /// A [`Message::Final`]: as [`encode_update`](Self::encode_update), for the sender's last
+    /// turn.
+    pub fn encode_final<'o, const CELLS: usize, const W: usize>(
+        &mut self,
+        round: u16,
+        state: State,
+        map: &KnownMap<CELLS>,
+        dirty: &mut DirtySet<W>,
+        out: &'o mut [u8],
+    ) -> Result<Frames<'o>, EncodeError> {
+        self.encode_cells(round, Cells::Final(state), map, dirty, out)
     }
 
     /// A [`Message::CatchUp`] for robot `to`: as many of `pending`'s cells (from
@@ -147,26 +160,30 @@ impl Encoder {
         pending: &mut DirtySet<W>,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
-        self.encode_cells(round, None, to, map, pending, out)
+        self.encode_cells(round, Cells::CatchUp(to), map, pending, out)
     }
 
     fn encode_cells<'o, const CELLS: usize, const W: usize>(
         &mut self,
         round: u16,
-        state: Option<State>,
-        to: u8,
+        kind: Cells,
         map: &KnownMap<CELLS>,
         dirty: &mut DirtySet<W>,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
+        let state = match kind {
+            Cells::Update(s) | Cells::Final(s) => Some(s),
+            Cells::CatchUp(_) => None,
+        };
         check_state(state, map.dims())?;
         let (sizes, end) = delta::measure(map, dirty, MAX_BODY - BODY_RESERVE);
         let (packing, _) = sizes.best();
         let mut cells = [0u8; MAX_BODY];
         let d = delta::write(map, dirty, end, packing, &mut cells).ok_or(EncodeError::TooLarge)?;
-        let msg = match state {
-            Some(state) => Message::Update { state, delta: d },
-            None => Message::CatchUp { to, delta: d },
+        let msg = match kind {
+            Cells::Update(state) => Message::Update { state, delta: d },
+            Cells::Final(state) => Message::Final { state, delta: d },
+            Cells::CatchUp(to) => Message::CatchUp { to, delta: d },
         };
         let frames = self.encode(round, &msg, out)?;
         dirty.clear_below(end);
@@ -192,6 +209,14 @@ impl Encoder {
         let frames = self.encode(round, &msg, out)?;
         Ok((frames, (next < digest::blocks(map.dims())).then_some(next)))
     }
+}
+
+/// Which message carries cells.
+#[derive(Clone, Copy)]
+enum Cells {
+    Update(State),
+    Final(State),
+    CatchUp(u8),
 }
 
 fn check_state(state: Option<State>, dims: Dims) -> Result<(), EncodeError> {

@@ -48,6 +48,14 @@ pub enum Message<'a> {
         /// The cells.
         delta: Delta<'a>,
     },
+    /// The sender has stopped for good (its own map is complete, or its planner stopped): it
+    /// stays at `state.pos` from now on and sends nothing more but catch-up answers.
+    Final {
+        /// Where it stays (its goal is its own cell).
+        state: State,
+        /// Newly known cells, as in an update.
+        delta: Delta<'a>,
+    },
 }
 
 impl fmt::Display for Message<'_> {
@@ -71,6 +79,12 @@ impl fmt::Display for Message<'_> {
             Message::CatchUp { to, delta } => {
                 write!(f, "catch-up for robot {to}: {} cells", delta.count())
             }
+            Message::Final { state, delta } => write!(
+                f,
+                "final: stays at {}, {} cells",
+                state.pos.index(),
+                delta.count()
+            ),
         }
     }
 }
@@ -94,6 +108,12 @@ enum Body<'a> {
     },
     CatchUp {
         to: u8,
+        #[serde(borrow)]
+        delta: WireDelta<'a>,
+    },
+    Final {
+        pos: u16,
+        goal: u16,
         #[serde(borrow)]
         delta: WireDelta<'a>,
     },
@@ -184,6 +204,13 @@ impl<'a> Message<'a> {
                 to,
                 delta: delta.check(dims)?,
             },
+            Body::Final { pos, goal, delta } => Message::Final {
+                state: State {
+                    pos: cell(pos, dims)?,
+                    goal: cell(goal, dims)?,
+                },
+                delta: delta.check(dims)?,
+            },
         })
     }
 
@@ -204,6 +231,11 @@ impl<'a> Message<'a> {
             },
             Message::CatchUp { to, delta } => Body::CatchUp {
                 to,
+                delta: WireDelta::of(&delta),
+            },
+            Message::Final { state, delta } => Body::Final {
+                pos: index(state.pos)?,
+                goal: index(state.goal)?,
                 delta: WireDelta::of(&delta),
             },
         };

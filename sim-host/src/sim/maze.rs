@@ -101,7 +101,7 @@ struct Generate {
 impl InTier for Generate {
     type Output = Result<(Maze, Vec<(usize, usize)>), SetupError>;
 
-    fn run<const C: usize, const A: usize>(self) -> Self::Output {
+    fn run<const C: usize, const A: usize, const W: usize>(self) -> Self::Output {
         generate_in::<C>(self.size, self.p, self.agents, self.seed)
     }
 }

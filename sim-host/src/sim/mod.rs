@@ -272,6 +272,8 @@ pub enum SimError {
     Setup(SetupError),
     /// The worker thread for a large planner could not be started.
     Thread(String),
+    /// The radio of a decentralized run could not be set up or could not send.
+    Radio(String),
 }
 
 impl std::fmt::Display for SimError {
@@ -279,11 +281,18 @@ impl std::fmt::Display for SimError {
         match self {
             SimError::Setup(e) => e.fmt(f),
             SimError::Thread(e) => write!(f, "cannot start a thread for a large planner: {e}"),
+            SimError::Radio(e) => write!(f, "radio: {e}"),
         }
     }
 }
 
 impl std::error::Error for SimError {}
+
+impl From<mazeswarm_core::wire::EncodeError> for SimError {
+    fn from(e: mazeswarm_core::wire::EncodeError) -> Self {
+        SimError::Radio(e.to_string())
+    }
+}
 
 impl From<SetupError> for SimError {
     fn from(e: SetupError) -> Self {

@@ -9,6 +9,7 @@
 use fixed::types::I16F16;
 use mazeswarm_core::grid::Grid;
 use mazeswarm_core::methods::{CuBso, CuJgr, CuMnm, CuNew, FloodFill, Hedac, Nf};
+use mazeswarm_core::wire::dirty_words;
 use mazeswarm_core::{Cell, Config, MethodKind, SetupError};
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -33,7 +34,10 @@ pub trait InTier {
     /// What the work returns.
     type Output;
     /// Does the work with capacity `C` cells and `A` agents.
-    fn run<const C: usize, const A: usize>(self) -> Self::Output;
+    ///
+    /// `W` is `mazeswarm_core::wire::dirty_words(C)`: the words of a set of `C` cells, which
+    /// a generic `C` cannot compute on stable Rust.
+    fn run<const C: usize, const A: usize, const W: usize>(self) -> Self::Output;
 }
 
 impl Tier {
@@ -64,9 +68,9 @@ impl Tier {
     /// Runs `job` with this tier's capacities, on the calling thread.
     pub fn dispatch<J: InTier>(self, job: J) -> J::Output {
         match self {
-            Tier::Small => run_in::<J, 1024, 16>(job),
-            Tier::Medium => run_in::<J, 4096, { MAX_AGENTS }>(job),
-            Tier::Large => run_in::<J, 65025, { MAX_AGENTS }>(job),
+            Tier::Small => run_in::<J, 1024, 16, { dirty_words(1024) }>(job),
+            Tier::Medium => run_in::<J, 4096, { MAX_AGENTS }, { dirty_words(4096) }>(job),
+            Tier::Large => run_in::<J, 65025, { MAX_AGENTS }, { dirty_words(65025) }>(job),
         }
     }
 
@@ -85,8 +89,8 @@ impl Tier {
 /// share one stack frame as large as the largest tier's, and a small run on a normal thread
 /// would pay (and overflow) for the 255x255 one.
 #[inline(never)]
-fn run_in<J: InTier, const C: usize, const A: usize>(job: J) -> J::Output {
-    job.run::<C, A>()
+fn run_in<J: InTier, const C: usize, const A: usize, const W: usize>(job: J) -> J::Output {
+    job.run::<C, A, W>()
 }
 
 /// Runs one exploration of `maze` from `starts`.
@@ -136,7 +140,7 @@ struct Simulate<'m, 'r> {
 impl InTier for Simulate<'_, '_> {
     type Output = Result<RunResult, SimError>;
 
-    fn run<const C: usize, const A: usize>(self) -> Self::Output {
+    fn run<const C: usize, const A: usize, const W: usize>(self) -> Self::Output {
         let Simulate {
             maze,
             starts,

@@ -1,0 +1,322 @@
+//! The simulated radio of decentralized runs (docs/decentralized.md §8): who hears a frame
+//! (a range in Manhattan distance, optionally only along a line of sight through free
+//! cells), frames lost on the air, and each robot's wire link (core's [`Link`]) that turns
+//! its reports into frames of at most the MTU and the frames it hears back into reports.
+
+use mazeswarm_core::grid::{Dims, Grid};
+use mazeswarm_core::robot::{Heard, Link, Report, Robot};
+use mazeswarm_core::wire::{DEFAULT_MTU, EncodeError};
+use mazeswarm_core::{Cell, Method};
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::Serialize;
+
+/// Which pairs of robots within range hear each other.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CommModel {
+    /// Within the range in Manhattan distance, through walls (the follow-up paper's model).
+    #[default]
+    Manhattan,
+    /// Within the range and along a line of sight: every cell the straight segment between
+    /// the two robots' cell centres passes through is free (walls block real radios).
+    Los,
+}
+
+impl CommModel {
+    /// Its name on the command line and in outputs.
+    pub const fn name(self) -> &'static str {
+        match self {
+            CommModel::Manhattan => "manhattan",
+            CommModel::Los => "los",
+        }
+    }
+}
+
+/// The radio of a decentralized run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Comm {
+    /// A frame reaches the robots within this Manhattan distance of its sender when it is
+    /// sent; `None`: every robot (the model's limit still applies).
+    pub range: Option<u32>,
+    /// Who in range hears.
+    pub model: CommModel,
+    /// Probability that a frame does not reach a robot that would hear it (each frame and
+    /// receiver apart), drawn from a source seeded by the run's seed. A message split over
+    /// several frames is lost with any of them.
+    pub loss: f64,
+    /// Largest frame, bytes (`mazeswarm_core::wire::MIN_MTU..=MAX_MTU`).
+    pub mtu: usize,
+    /// Rounds without a report after which a teammate's claims lapse (`None`: the core's
+    /// default).
+    pub expiry: Option<u32>,
+}
+
+impl Comm {
+    /// Every frame reaches every robot.
+    pub const PERFECT: Comm = Comm {
+        range: None,
+        model: CommModel::Manhattan,
+        loss: 0.0,
+        mtu: DEFAULT_MTU,
+        expiry: None,
+    };
+
+    /// Frames reach robots within `range` (`None`: all), none lost.
+    pub const fn range(range: Option<u32>) -> Comm {
+        Comm {
+            range,
+            ..Comm::PERFECT
+        }
+    }
+
+    /// The robots at `a` and `b` hear each other on `grid`.
+    pub fn hears<const C: usize>(&self, grid: &Grid<C>, a: Cell, b: Cell) -> bool {
+        let dims = grid.dims();
+        if self.range.is_some_and(|r| dims.manhattan(a, b) > r) {
+            return false;
+        }
+        match self.model {
+            CommModel::Manhattan => true,
+            CommModel::Los => line_of_sight(grid, a, b),
+        }
+    }
+}
+
+impl Default for Comm {
+    fn default() -> Self {
+        Comm::PERFECT
+    }
+}
+
+/// True if every cell that the segment between the centres of `a` and `b` passes through
+/// is free (a supercover line: where it passes exactly through a corner, both cells beside
+/// the corner count). Symmetric in `a` and `b`.
+pub fn line_of_sight<const C: usize>(grid: &Grid<C>, a: Cell, b: Cell) -> bool {
+    let dims = grid.dims();
+    let (r0, c0) = dims.coords(a);
+    let (r1, c1) = dims.coords(b);
+    let free = |r: i64, c: i64| {
+        usize::try_from(r)
+            .ok()
+            .zip(usize::try_from(c).ok())
+            .and_then(|(r, c)| dims.cell(r, c))
+            .is_some_and(|x| grid.is_free(x))
+    };
+    let (mut r, mut c) = (r0 as i64, c0 as i64);
+    let (dr, dc) = (r1 as i64 - r, c1 as i64 - c);
+    let (nr, nc) = (dr.abs(), dc.abs());
+    let (sr, sc) = (dr.signum(), dc.signum());
+    if !free(r, c) {
+        return false;
+    }
+    // Walk cell by cell: compare the crossings of the next row and column boundaries,
+    // (1 + 2 i) / (2 nr) against (1 + 2 j) / (2 nc), in integers.
+    let (mut i, mut j) = (0i64, 0i64);
+    while i < nr || j < nc {
+        let cmp = (1 + 2 * i) * nc - (1 + 2 * j) * nr;
+        if cmp == 0 {
+            // Through a corner: both neighbours must be free, then the diagonal cell.
+            if !free(r + sr, c) || !free(r, c + sc) {
+                return false;
+            }
+            r += sr;
+            c += sc;
+            i += 1;
+            j += 1;
+        } else if cmp < 0 {
+            r += sr;
+            i += 1;
+        } else {
+            c += sc;
+            j += 1;
+        }
+        if !free(r, c) {
+            return false;
+        }
+    }
+    true
+}
+
+/// What the radio carried in one run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct AirStats {
+    /// Frames sent (each broadcast once).
+    pub frames: u64,
+    /// Bytes of the frames sent, headers and CRCs included.
+    pub bytes: u64,
+    /// Cells carried by the frames sent (the follow-up paper's unit).
+    pub cells: u64,
+    /// Digests sent (the catch-up exchange's first step).
+    pub digests: u64,
+    /// Cells robots took from catch-up answers that they did not know.
+    pub cells_caught_up: u64,
+    /// Frames that reached a robot that would hear them.
+    pub received: u64,
+    /// Bytes of the frames received, per receiver.
+    pub bytes_received: u64,
+    /// Frames lost on the way to a robot that would have heard them (per receiver).
+    pub dropped: u64,
+    /// Frames a receiver dropped: duplicates, stale, damaged or malformed.
+    pub rejected: u64,
+}
+
+/// The air and every robot's link.
+pub(crate) struct Air<const A: usize, const W: usize> {
+    comm: Comm,
+    rng: Xoshiro256PlusPlus,
+    links: Vec<Box<Link<A, W>>>,
+    frames: Vec<Vec<u8>>,
+    stats: AirStats,
+}
+
+impl<const A: usize, const W: usize> Air<A, W> {
+    /// The radio of a team of `team` on a map of `dims`; `None` if the MTU is out of range.
+    pub(crate) fn new(comm: Comm, team: usize, dims: Dims, seed: u64) -> Result<Self, String> {
+        let mut links = Vec::with_capacity(team);
+        for me in 0..team {
+            let link = Link::new(me, team, comm.mtu, dims).ok_or_else(|| {
+                format!(
+                    "no radio link for {team} robots with an MTU of {} on a {}x{} map",
+                    comm.mtu,
+                    dims.rows(),
+                    dims.cols()
+                )
+            })?;
+            links.push(Box::new(link));
+        }
+        Ok(Air {
+            comm,
+            rng: Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x7261_6469_6f6c_6f73),
+            links,
+            frames: Vec::new(),
+            stats: AirStats::default(),
+        })
+    }
+
+    /// What was carried so far.
+    pub(crate) fn stats(&self) -> AirStats {
+        self.stats
+    }
+
+    /// True if robot `i` (of `robots`) has a digest or a catch-up answer to send.
+    pub(crate) fn has_pending<const C: usize, M: Method<C, A>>(
+        &self,
+        i: usize,
+        robots: &[Box<Robot<C, A, M>>],
+    ) -> bool {
+        self.links
+            .get(i)
+            .zip(robots.get(i))
+            .is_some_and(|(l, r)| l.has_pending(r.map()))
+    }
+
+    /// True if any robot has something to send.
+    pub(crate) fn any_pending<const C: usize, M: Method<C, A>>(
+        &self,
+        robots: &[Box<Robot<C, A, M>>],
+    ) -> bool {
+        (0..robots.len()).any(|i| self.has_pending(i, robots))
+    }
+
+    /// Robot `sender` broadcasts `report` (if any) and its due catch-up messages from where
+    /// the robots are now (`pos`); every robot that hears a frame takes it in (`inbox` gets
+    /// the reports, catch-up cells go straight into the robot's map).
+    pub(crate) fn broadcast<const C: usize, M: Method<C, A>>(
+        &mut self,
+        grid: &Grid<C>,
+        sender: usize,
+        report: Option<&Report>,
+        robots: &mut [Box<Robot<C, A, M>>],
+        pos: &[Cell],
+        inbox: &mut [Vec<Report>],
+    ) -> Result<(), EncodeError> {
+        let (Some(link), Some(robot)) = (self.links.get_mut(sender), robots.get(sender)) else {
+            return Ok(());
+        };
+        let before = *link.stats();
+        let frames = &mut self.frames;
+        frames.clear();
+        link.send(report, robot.map(), |f| frames.push(f.to_vec()))?;
+        let after = *link.stats();
+        self.stats.frames += u64::from(after.frames_sent - before.frames_sent);
+        self.stats.bytes += u64::from(after.bytes_sent - before.bytes_sent);
+        self.stats.cells += u64::from(after.cells_sent - before.cells_sent);
+        self.stats.digests += u64::from(after.digests_sent - before.digests_sent);
+        let Some(&from) = pos.get(sender) else {
+            return Ok(());
+        };
+        for (j, &at) in pos.iter().enumerate() {
+            if j == sender || !self.comm.hears(grid, from, at) {
+                continue;
+            }
+            let (Some(link), Some(robot), Some(inbox)) =
+                (self.links.get_mut(j), robots.get_mut(j), inbox.get_mut(j))
+            else {
+                continue;
+            };
+            for f in &self.frames {
+                if self.comm.loss > 0.0 && mazeswarm_core::unit_f64(&mut self.rng) < self.comm.loss
+                {
+                    self.stats.dropped += 1;
+                    continue;
+                }
+                self.stats.received += 1;
+                self.stats.bytes_received += f.len() as u64;
+                match link.receive(f, robot) {
+                    Heard::Report(r) => inbox.push(r),
+                    Heard::Learned(n) => self.stats.cells_caught_up += n as u64,
+                    Heard::Nothing => {}
+                    Heard::Dropped(_) => self.stats.rejected += 1,
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid() -> Grid<49> {
+        Grid::from_ascii("#######\n#.....#\n#.#...#\n#.....#\n#...#.#\n#.....#\n#######").unwrap()
+    }
+
+    #[test]
+    fn sight_is_blocked_by_walls_and_symmetric() {
+        let g = grid();
+        let d = g.dims();
+        let c = |r, k| d.cell(r, k).unwrap();
+        // Along row 1: clear.
+        assert!(line_of_sight(&g, c(1, 1), c(1, 5)));
+        // Through the wall at (2, 2).
+        assert!(!line_of_sight(&g, c(1, 1), c(3, 3)));
+        assert!(!line_of_sight(&g, c(3, 3), c(1, 1)));
+        // (3, 1) to (1, 3) passes through (2, 2), a wall.
+        assert!(!line_of_sight(&g, c(3, 1), c(1, 3)));
+        // A diagonal beside the walls.
+        assert!(line_of_sight(&g, c(1, 3), c(3, 5)));
+        for a in d.cells().filter(|&x| g.is_free(x)) {
+            for b in d.cells().filter(|&x| g.is_free(x)) {
+                assert_eq!(line_of_sight(&g, a, b), line_of_sight(&g, b, a));
+            }
+        }
+    }
+
+    #[test]
+    fn range_and_model_decide_who_hears() {
+        let g = grid();
+        let d = g.dims();
+        let c = |r, k| d.cell(r, k).unwrap();
+        let near = Comm::range(Some(3));
+        assert!(near.hears(&g, c(1, 1), c(3, 2)));
+        assert!(!near.hears(&g, c(1, 1), c(5, 5)));
+        let los = Comm {
+            model: CommModel::Los,
+            ..Comm::PERFECT
+        };
+        assert!(!los.hears(&g, c(1, 1), c(3, 3)));
+        assert!(Comm::PERFECT.hears(&g, c(1, 1), c(3, 3)));
+    }
+}
