@@ -259,6 +259,11 @@ mod tests {
             rounds_lower_bound: None,
             cost_lower_bound: None,
             gap: None,
+            rounds_all_know: None,
+            comm_bytes: 0,
+            comm_frames: 0,
+            comm_cells: 0,
+            frames_dropped: 0,
         }
     }
 

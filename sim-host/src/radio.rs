@@ -12,7 +12,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
 
 /// Which pairs of robots within range hear each other.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CommModel {
     /// Within the range in Manhattan distance, through walls (the follow-up paper's model).
@@ -23,12 +23,71 @@ pub enum CommModel {
     Los,
 }
 
+impl std::str::FromStr for CommModel {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "manhattan" => Ok(CommModel::Manhattan),
+            "los" => Ok(CommModel::Los),
+            _ => Err(format!("{s:?} is not a radio model (manhattan or los)")),
+        }
+    }
+}
+
 impl CommModel {
     /// Its name on the command line and in outputs.
     pub const fn name(self) -> &'static str {
         match self {
             CommModel::Manhattan => "manhattan",
             CommModel::Los => "los",
+        }
+    }
+}
+
+/// A radio range as a sweep gives it: a number of cells, infinite, or the follow-up paper's
+/// rule `floor(max(rows, cols) / 4)` (3 on 15x15, 7 on 31x31), which depends on the maze.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CommRange {
+    /// Every robot hears every frame (the model still applies).
+    Inf,
+    /// Within this Manhattan distance.
+    Cells(u32),
+    /// `floor(max(rows, cols) / 4)`, as the follow-up paper.
+    Quarter,
+}
+
+impl CommRange {
+    /// The range on a `rows x cols` maze (`None`: infinite).
+    pub fn on(self, rows: usize, cols: usize) -> Option<u32> {
+        match self {
+            CommRange::Inf => None,
+            CommRange::Cells(r) => Some(r),
+            CommRange::Quarter => Some(u32::try_from(rows.max(cols) / 4).unwrap_or(u32::MAX)),
+        }
+    }
+
+    /// `inf`, `3` or `quarter`: its name on the command line and in labels.
+    pub fn label(self) -> String {
+        match self {
+            CommRange::Inf => "inf".to_owned(),
+            CommRange::Cells(r) => r.to_string(),
+            CommRange::Quarter => "quarter".to_owned(),
+        }
+    }
+}
+
+impl std::str::FromStr for CommRange {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "inf" => Ok(CommRange::Inf),
+            "quarter" => Ok(CommRange::Quarter),
+            _ => s.parse::<u32>().map(CommRange::Cells).map_err(|_| {
+                format!("{s:?} is not a radio range (a number of cells, inf or quarter)")
+            }),
         }
     }
 }

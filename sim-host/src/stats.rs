@@ -229,7 +229,7 @@ pub fn copeland_table(cfg: &SweepConfig, sum: &[SummaryRow]) -> Vec<CopelandRow>
                     .variants
                     .iter()
                     .map(|v| {
-                        cfg.agents
+                        cfg.agents_for(size)
                             .iter()
                             .map(|&agents| {
                                 mean_of(sum, v, &Group { size, p, agents }, metric)

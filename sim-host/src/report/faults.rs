@@ -154,10 +154,10 @@ pub fn section(md: &mut String, cfg: &SweepConfig, effects: &[FaultEffect], figs
         for &size in &cfg.sizes {
             for &p in &cfg.obstacle_probs {
                 let _ = writeln!(md, "**{name}, {size}x{size}, p = {p}**\n");
-                agents_header(md, &cfg.agents);
+                agents_header(md, cfg.agents_for(size));
                 for v in &cfg.variants {
                     let _ = write!(md, "| {} |", label(cfg, v));
-                    for &agents in &cfg.agents {
+                    for &agents in cfg.agents_for(size) {
                         let g = Group { size, p, agents };
                         match effects
                             .iter()

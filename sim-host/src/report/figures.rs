@@ -25,7 +25,7 @@ pub fn metric_panels(
                 .iter()
                 .map(|v| {
                     let pts = cfg
-                        .agents
+                        .agents_for(size)
                         .iter()
                         .filter_map(|&a| {
                             find(sum, v, &Group { size, p, agents: a }, metric)
@@ -111,7 +111,7 @@ pub fn draw(
                 .iter()
                 .map(|&p| {
                     let lines = cfg
-                        .agents
+                        .agents_for(size)
                         .iter()
                         .map(|&a| {
                             let pts = lambda_variants

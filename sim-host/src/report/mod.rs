@@ -4,8 +4,10 @@
 //! - this module: what is written where, and the paper's table to compare with;
 //! - [`tables`]: the Markdown of `report.md` (setup, summaries, Copeland, the paper, paired);
 //! - [`figures`]: the metric, Copeland and lambda figures;
-//! - [`faults`]: the fault effects, computed once for their table and their figure.
+//! - [`faults`]: the fault effects, computed once for their table and their figure;
+//! - [`comm`]: the decentralized conditions and the comparison with the follow-up paper.
 
+pub mod comm;
 pub mod faults;
 pub mod figures;
 pub mod tables;
@@ -113,6 +115,9 @@ pub fn report(
         ctx,
     });
     faults::section(&mut md, cfg, &effects, &fault_figures);
+    if let Some(section) = comm::section(&plots, cfg, rows)? {
+        md.push_str(&section);
+    }
     if let Some(section) = crate::lambda::section(&plots, cfg, rows)? {
         md.push_str(&section);
     }

@@ -97,6 +97,9 @@ pub fn markdown(inputs: &Inputs<'_>) -> String {
         join(cfg.obstacle_probs.iter())
     );
     let _ = writeln!(md, "| agents | {} |", join(cfg.agents.iter()));
+    for (size, agents) in &cfg.agents_by_size {
+        let _ = writeln!(md, "| agents on {size}x{size} | {} |", join(agents.iter()));
+    }
     let runs = cfg
         .sizes
         .iter()
@@ -132,10 +135,10 @@ pub fn markdown(inputs: &Inputs<'_>) -> String {
             }
             for &p in &cfg.obstacle_probs {
                 let _ = writeln!(md, "**{}, {size}x{size}, p = {p}**\n", metric.title());
-                agents_header(&mut md, &cfg.agents);
+                agents_header(&mut md, cfg.agents_for(size));
                 for v in &cfg.variants {
                     let _ = write!(md, "| {} |", label(cfg, v));
-                    for &a in &cfg.agents {
+                    for &a in cfg.agents_for(size) {
                         match find(sum, v, &Group { size, p, agents: a }, metric) {
                             Some(s) => {
                                 let _ = write!(md, " {} ± {} |", fmt_num(s.mean), fmt_num(s.sem));

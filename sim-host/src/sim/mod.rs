@@ -57,19 +57,28 @@ pub struct MethodSpec {
 pub struct Faults {
     /// `(agent, round)`: the robot fails before round `round` (1-based) and never acts again.
     pub fail: Option<(usize, u32)>,
-    /// Probability per robot and turn that its observations reach the team a round late.
+    /// Probability per robot and turn that its observations reach the team a round late;
+    /// in a decentralized run (`range`), that a frame is lost on the way to a receiver.
     pub loss: f64,
+    /// Run decentralized, every robot its own planner, with this radio range (a sweep's
+    /// `--comm-ranges`); `None`: the team planner.
+    #[serde(default)]
+    pub range: Option<crate::radio::CommRange>,
 }
 
 impl Faults {
-    /// True when nothing is injected.
+    /// True when nothing is injected and the team planner runs.
     pub fn is_none(&self) -> bool {
-        self.fail.is_none() && self.loss == 0.0
+        self.fail.is_none() && self.loss == 0.0 && self.range.is_none()
     }
 
-    /// `none`, `fail0@10`, `loss0.2` or `fail0@10+loss0.2`: the name used in tables.
+    /// `none`, `fail0@10`, `loss0.2`, `range3`, `rangequarter+loss0.1` or
+    /// `fail0@10+loss0.2`: the name used in tables.
     pub fn label(&self) -> String {
         let mut parts = Vec::new();
+        if let Some(r) = self.range {
+            parts.push(format!("range{}", r.label()));
+        }
         if let Some((a, r)) = self.fail {
             parts.push(format!("fail{a}@{r}"));
         }
@@ -93,9 +102,12 @@ impl std::str::FromStr for Faults {
         if s == "none" {
             return Ok(f);
         }
-        let bad = || format!("{s:?} is not a fault setting (none, fail0@10, loss0.2)");
+        let bad =
+            || format!("{s:?} is not a fault setting (none, fail0@10, loss0.2, range3, rangeinf)");
         for part in s.split('+') {
-            if let Some(rest) = part.strip_prefix("fail") {
+            if let Some(r) = part.strip_prefix("range") {
+                f.range = Some(r.parse().map_err(|_| bad())?);
+            } else if let Some(rest) = part.strip_prefix("fail") {
                 let (a, r) = rest.split_once('@').ok_or_else(bad)?;
                 f.fail = Some((a.parse().map_err(|_| bad())?, r.parse().map_err(|_| bad())?));
             } else if let Some(q) = part.strip_prefix("loss") {
@@ -399,20 +411,44 @@ mod tests {
             Faults::default(),
             Faults {
                 fail: Some((0, 10)),
-                loss: 0.0,
+                ..Faults::default()
             },
             Faults {
-                fail: None,
                 loss: 0.2,
+                ..Faults::default()
             },
             Faults {
                 fail: Some((3, 7)),
                 loss: 0.05,
+                range: None,
+            },
+            Faults {
+                range: Some(crate::radio::CommRange::Quarter),
+                ..Faults::default()
+            },
+            Faults {
+                loss: 0.1,
+                range: Some(crate::radio::CommRange::Cells(3)),
+                ..Faults::default()
+            },
+            Faults {
+                range: Some(crate::radio::CommRange::Inf),
+                ..Faults::default()
             },
         ] {
             assert_eq!(f.label().parse::<Faults>(), Ok(f), "{}", f.label());
         }
         assert!("fail0".parse::<Faults>().is_err());
         assert!("lost0.2".parse::<Faults>().is_err());
+        assert!("range-3".parse::<Faults>().is_err());
+        assert_eq!(
+            Faults {
+                loss: 0.1,
+                range: Some(crate::radio::CommRange::Cells(3)),
+                ..Faults::default()
+            }
+            .label(),
+            "range3+loss0.1"
+        );
     }
 }

@@ -17,6 +17,8 @@ use mazeswarm_core::{MethodKind, StopReason};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::decentral::simulate_decentralized;
+use crate::radio::{Comm, CommModel, CommRange};
 use crate::sim::{Faults, FieldType, Maze, MethodSpec, Record, StopReasonDef, simulate};
 
 pub use error::SweepError;
@@ -87,6 +89,27 @@ pub struct SweepConfig {
     /// to run, so fewer runs give the same confidence).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub runs_by_size: Vec<(usize, u32)>,
+    /// Team sizes for these sizes instead of `agents`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub agents_by_size: Vec<(usize, Vec<usize>)>,
+    /// Who hears whom within range in the decentralized conditions (`Faults::range`).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub comm_model: CommModel,
+    /// The radio's MTU in the decentralized conditions.
+    #[serde(default = "default_mtu", skip_serializing_if = "is_default_mtu")]
+    pub mtu: usize,
+}
+
+fn is_default<T: Default + PartialEq>(t: &T) -> bool {
+    *t == T::default()
+}
+
+fn default_mtu() -> usize {
+    mazeswarm_core::wire::DEFAULT_MTU
+}
+
+fn is_default_mtu(m: &usize) -> bool {
+    *m == default_mtu()
 }
 
 impl SweepConfig {
@@ -112,6 +135,27 @@ impl SweepConfig {
             faults: Vec::new(),
             energy: crate::energy::Prices::default(),
             runs_by_size: Vec::new(),
+            agents_by_size: Vec::new(),
+            comm_model: CommModel::Manhattan,
+            mtu: default_mtu(),
+        }
+    }
+
+    /// The follow-up paper's protocol (`sweep --preset paper2`, docs/paper2.md §1): every
+    /// method on 15x15 and 31x31, p 0.85 and 0.15, 1 to 10 agents (31x31 also 15 and 20),
+    /// 500 runs, view range 2, decentralized with the range `floor(max(rows, cols) / 4)`;
+    /// the team planner on the same mazes is the reference condition.
+    pub fn paper2() -> SweepConfig {
+        SweepConfig {
+            sizes: vec![15, 31],
+            agents: vec![1, 2, 4, 6, 8, 10],
+            agents_by_size: vec![(31, vec![1, 2, 4, 6, 8, 10, 15, 20])],
+            runs: 500,
+            faults: vec![Faults {
+                range: Some(CommRange::Quarter),
+                ..Faults::default()
+            }],
+            ..SweepConfig::paper()
         }
     }
 
@@ -163,12 +207,20 @@ impl SweepConfig {
         })
     }
 
+    /// Team sizes of maze side `size`.
+    pub fn agents_for(&self, size: usize) -> &[usize] {
+        self.agents_by_size
+            .iter()
+            .find(|(s, _)| *s == size)
+            .map_or(&self.agents, |(_, a)| a)
+    }
+
     /// The groups, in order.
     pub fn groups(&self) -> Vec<Group> {
         let mut g = Vec::new();
         for &size in &self.sizes {
             for &p in &self.obstacle_probs {
-                for &agents in &self.agents {
+                for &agents in self.agents_for(size) {
                     g.push(Group { size, p, agents });
                 }
             }
@@ -301,6 +353,22 @@ pub struct RunRow {
     /// `rounds / rounds_lower_bound` of a run that explored its maze.
     #[serde(default)]
     pub gap: Option<f64>,
+    /// Decentralized runs: the round at which every robot's own map was complete (blank if
+    /// some robot never completed it, and for the team planner).
+    #[serde(default)]
+    pub rounds_all_know: Option<u32>,
+    /// Decentralized runs: bytes of the frames sent (each broadcast once).
+    #[serde(default)]
+    pub comm_bytes: u64,
+    /// Decentralized runs: frames sent.
+    #[serde(default)]
+    pub comm_frames: u64,
+    /// Decentralized runs: cells carried by the frames sent.
+    #[serde(default)]
+    pub comm_cells: u64,
+    /// Decentralized runs: frames lost on the way to a robot in range.
+    #[serde(default)]
+    pub frames_dropped: u64,
 }
 
 /// One run's scenario: its group, run index, seed, maze and starts.
@@ -385,9 +453,25 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                 round_limit: None,
                 faults,
             };
-            let res = simulate(maze, starts, &spec, Record::default())?
-                .priced(&energy)
-                .bounded(bounds[i]);
+            let (res, comm) = match faults.range {
+                None => (simulate(maze, starts, &spec, Record::default())?, None),
+                Some(range) => {
+                    let radio = Comm {
+                        range: range.on(maze.rows, maze.cols),
+                        model: cfg.comm_model,
+                        loss: faults.loss,
+                        mtu: cfg.mtu,
+                        expiry: None,
+                    };
+                    let spec = MethodSpec {
+                        faults: Faults::default(),
+                        ..spec
+                    };
+                    let d = simulate_decentralized(maze, starts, &spec, Record::default(), radio)?;
+                    (d.run, Some(d.comm))
+                }
+            };
+            let res = res.priced(&energy).bounded(bounds[i]);
             progress();
             Ok((
                 i,
@@ -419,6 +503,11 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                     rounds_lower_bound: res.rounds_lower_bound,
                     cost_lower_bound: res.cost_lower_bound,
                     gap: res.gap,
+                    rounds_all_know: comm.as_ref().and_then(|c| c.rounds_all_know),
+                    comm_bytes: comm.as_ref().map_or(0, |c| c.comm_bytes),
+                    comm_frames: comm.as_ref().map_or(0, |c| c.comm_frames),
+                    comm_cells: comm.as_ref().map_or(0, |c| c.comm_cells),
+                    frames_dropped: comm.as_ref().map_or(0, |c| c.frames_dropped),
                 },
             ))
         })

@@ -66,6 +66,11 @@ pub(crate) enum Preset {
     /// 63x63, 220 on 127x127, enough for a 95% CI of the mean rounds narrower than 2% of the
     /// mean (see docs/results/lambda-study).
     LambdaStudy,
+    /// The follow-up paper's experiment (docs/paper2.md): every method decentralized, radio
+    /// range floor(max(rows, cols) / 4), 15x15 and 31x31, p 0.85 and 0.15, 1 to 10 agents
+    /// (31x31 also 15 and 20), 500 runs, view range 2; the team planner on the same mazes
+    /// as the reference; the report compares with the follow-up paper's table.
+    Paper2,
 }
 
 #[derive(Args, Debug)]
@@ -177,9 +182,21 @@ pub(crate) struct SweepArgs {
     /// Fault settings besides the fault-free one: agent 0 fails at each of these rounds.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
     pub(crate) fail_rounds: Vec<u32>,
-    /// Fault settings: message loss probabilities (observations a round late).
+    /// Fault settings: message loss probabilities (observations a round late); with
+    /// --comm-ranges, the probability that a frame is lost, for each range.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = parse::prob)]
     pub(crate) loss_probs: Vec<f64>,
+    /// Radio ranges, each a decentralized condition on the same mazes beside the team
+    /// planner's (docs/decentralized.md): cells (Manhattan distance), `inf` or `quarter`
+    /// (floor(max(rows, cols) / 4), the follow-up paper's). Example: 1,2,3,5,8,inf.
+    #[arg(long, value_delimiter = ',', value_name = "R,...", value_parser = parse::comm_range_of_sweep)]
+    pub(crate) comm_ranges: Vec<mazeswarm_sim::radio::CommRange>,
+    /// Who in range hears in the decentralized conditions: manhattan or los.
+    #[arg(long, default_value = "manhattan", value_name = "MODEL", value_parser = parse::comm_model)]
+    pub(crate) comm_model: mazeswarm_sim::radio::CommModel,
+    /// Largest radio frame in bytes in the decentralized conditions (18..=255).
+    #[arg(long, default_value_t = 64, allow_negative_numbers = true, value_parser = parse::mtu)]
+    pub(crate) mtu: usize,
 }
 
 #[derive(Args, Debug, Clone, Copy)]
@@ -298,21 +315,36 @@ pub(crate) struct CommArgs {
     /// radio (with perfect communication it decides exactly as the team planner).
     #[arg(long)]
     pub(crate) decentralized: bool,
-    /// Radio range in cells (Manhattan distance at send time; walls do not block), or `inf`;
-    /// implies --decentralized. Default: inf.
+    /// Radio range in cells (Manhattan distance at send time), or `inf`; implies
+    /// --decentralized. Default: inf.
     #[arg(long, value_name = "R|inf", value_parser = parse::comm_range)]
     pub(crate) comm_range: Option<parse::Range>,
+    /// Who in range hears: `manhattan` (through walls, as the follow-up paper) or `los` (only
+    /// along a line of sight through free cells); implies --decentralized.
+    #[arg(long, value_name = "MODEL", value_parser = parse::comm_model)]
+    pub(crate) comm_model: Option<mazeswarm_sim::radio::CommModel>,
+    /// Largest radio frame in bytes (18..=255; BLE, LoRa and 802.15.4 carry 27 to 255);
+    /// implies --decentralized. Default: 64.
+    #[arg(long, value_name = "BYTES", allow_negative_numbers = true, value_parser = parse::mtu)]
+    pub(crate) mtu: Option<usize>,
 }
 
 impl CommArgs {
-    /// The radio, if the run is decentralized.
-    pub(crate) fn comm(&self) -> Option<mazeswarm_sim::decentral::Comm> {
-        match self.comm_range {
-            Some(parse::Range(range)) => Some(mazeswarm_sim::decentral::Comm::range(range)),
-            None => self
-                .decentralized
-                .then_some(mazeswarm_sim::decentral::Comm::PERFECT),
-        }
+    /// The radio, if the run is decentralized; `loss` is the probability that a frame is
+    /// lost on the way to a receiver.
+    pub(crate) fn comm(&self, loss: f64) -> Option<mazeswarm_sim::decentral::Comm> {
+        let on = self.decentralized
+            || self.comm_range.is_some()
+            || self.comm_model.is_some()
+            || self.mtu.is_some();
+        let defaults = mazeswarm_sim::decentral::Comm::PERFECT;
+        on.then(|| mazeswarm_sim::decentral::Comm {
+            range: self.comm_range.and_then(|r| r.0),
+            model: self.comm_model.unwrap_or_default(),
+            loss,
+            mtu: self.mtu.unwrap_or(defaults.mtu),
+            expiry: None,
+        })
     }
 }
 

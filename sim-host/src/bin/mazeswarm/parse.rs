@@ -114,3 +114,24 @@ pub(crate) fn comm_range(s: &str) -> Result<Range, String> {
         )),
     }
 }
+
+/// `--comm-model`: manhattan or los.
+pub(crate) fn comm_model(s: &str) -> Result<mazeswarm_sim::radio::CommModel, String> {
+    s.trim().parse()
+}
+
+/// A sweep's radio range: cells, inf or quarter.
+pub(crate) fn comm_range_of_sweep(s: &str) -> Result<mazeswarm_sim::radio::CommRange, String> {
+    s.trim().parse()
+}
+
+/// `--mtu`: a frame size the wire format takes.
+pub(crate) fn mtu(s: &str) -> Result<usize, String> {
+    let (lo, hi) = (mazeswarm_core::wire::MIN_MTU, mazeswarm_core::wire::MAX_MTU);
+    match s.trim().parse::<usize>() {
+        Ok(m) if (lo..=hi).contains(&m) => Ok(m),
+        _ => Err(format!(
+            "{s:?} is not an MTU: give a frame size of {lo} to {hi} bytes"
+        )),
+    }
+}

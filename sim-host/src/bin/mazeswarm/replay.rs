@@ -19,7 +19,7 @@ pub(crate) fn replay(a: &ReplayArgs) -> anyhow::Result<ExitCode> {
             files.len()
         );
     }
-    let comm = a.comm.comm();
+    let comm = a.comm.comm(0.0);
     if comm.is_some() && (a.render || a.gif.gif.is_some()) {
         anyhow::bail!("--render and --gif do not work with a decentralized replay yet");
     }

@@ -40,6 +40,7 @@ pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         faults: Faults {
             fail: a.faults.fail,
             loss: a.faults.loss_prob,
+            range: None,
         },
     };
     if let Some((agent, _)) = a.faults.fail {
@@ -52,7 +53,7 @@ pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         }
     }
 
-    if let Some(comm) = a.comm.comm() {
+    if let Some(comm) = a.comm.comm(a.faults.loss_prob) {
         return run_decentralized(&a, &maze, &starts, &spec, comm);
     }
     if a.gif.gif.is_some() {
@@ -142,10 +143,8 @@ fn run_decentralized(
     spec: &MethodSpec,
     comm: mazeswarm_sim::decentral::Comm,
 ) -> anyhow::Result<ExitCode> {
-    if a.render || a.gif.gif.is_some() || a.faults.fail.is_some() || a.faults.loss_prob > 0.0 {
-        anyhow::bail!(
-            "--render, --gif, --fail and --loss-prob do not work with a decentralized run yet"
-        );
+    if a.render || a.gif.gif.is_some() || a.faults.fail.is_some() {
+        anyhow::bail!("--render, --gif and --fail do not work with a decentralized run yet");
     }
     let mut r = mazeswarm_sim::decentral::simulate_decentralized(
         maze,
@@ -165,11 +164,12 @@ fn run_decentralized(
     let (run, c) = (&r.run, &r.comm);
     let range = c.comm_range.map_or("inf".to_owned(), |r| r.to_string());
     println!(
-        "method {}  maze {}x{}  agents {}  decentralized, radio range {range}",
+        "method {}  maze {}x{}  agents {}  decentralized, radio range {range} ({})",
         a.method,
         maze.rows,
         maze.cols,
-        starts.len()
+        starts.len(),
+        c.comm_model.name()
     );
     println!("stopped          {}", run.stopped);
     println!(
@@ -183,8 +183,12 @@ fn run_decentralized(
     println!("cost             {}", run.cost);
     println!("coverage         {:.4}", run.coverage);
     println!(
-        "radio            {} frames sent, {} cells carried, {} dropped",
-        c.comm_frames, c.comm_cells, c.frames_dropped
+        "radio            {} frames ({} bytes, MTU {}) sent, {} cells carried",
+        c.comm_frames, c.comm_bytes, c.mtu, c.comm_cells
+    );
+    println!(
+        "                 {} frames lost, {} rejected; {} digests, {} cells caught up",
+        c.frames_dropped, c.frames_rejected, c.digests, c.cells_caught_up
     );
     Ok(ExitCode::SUCCESS)
 }

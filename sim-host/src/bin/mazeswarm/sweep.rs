@@ -22,6 +22,35 @@ fn build_pool(threads: Option<u16>) -> anyhow::Result<()> {
     b.build_global().context("cannot start the worker threads")
 }
 
+/// The conditions besides the team planner's fault-free one: the preset's, robot 0 failing
+/// at each of `--fail-rounds`, and either the team's late observations at each of
+/// `--loss-probs` or, with `--comm-ranges`, each range alone and with each frame loss.
+fn conditions(a: &SweepArgs, preset: &[Faults]) -> Vec<Faults> {
+    let mut c = preset.to_vec();
+    c.extend(a.fail_rounds.iter().map(|&r| Faults {
+        fail: Some((0, r)),
+        ..Faults::default()
+    }));
+    if a.comm_ranges.is_empty() {
+        c.extend(a.loss_probs.iter().map(|&q| Faults {
+            loss: q,
+            ..Faults::default()
+        }));
+    }
+    for &range in &a.comm_ranges {
+        c.extend(
+            std::iter::once(0.0)
+                .chain(a.loss_probs.iter().copied())
+                .map(|q| Faults {
+                    loss: q,
+                    range: Some(range),
+                    ..Faults::default()
+                }),
+        );
+    }
+    c
+}
+
 /// `mazeswarm sweep`.
 pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
     // Read the paper's table before hours of work, not after.
@@ -66,6 +95,7 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
                     a.obstacle_probs != defaults.obstacle_probs,
                 ),
                 ("--runs", a.runs != defaults.runs),
+                ("--comm-ranges", !a.comm_ranges.is_empty()),
             ];
             if let Some((flag, _)) = given.iter().find(|g| g.1) {
                 anyhow::bail!("--preset fixes the protocol: leave out {flag}");
@@ -73,6 +103,7 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
             match preset {
                 Preset::Paper => defaults,
                 Preset::LambdaStudy => SweepConfig::lambda_study(),
+                Preset::Paper2 => SweepConfig::paper2(),
             }
         }
     };
@@ -87,19 +118,11 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         seed: a.seed,
         timing: a.timing == "on",
         shard: a.shard,
-        faults: a
-            .fail_rounds
-            .iter()
-            .map(|&r| Faults {
-                fail: Some((0, r)),
-                loss: 0.0,
-            })
-            .chain(a.loss_probs.iter().map(|&q| Faults {
-                fail: None,
-                loss: q,
-            }))
-            .collect(),
+        faults: conditions(&a, &protocol.faults),
         energy: a.energy.energy,
+        agents_by_size: protocol.agents_by_size,
+        comm_model: a.comm_model,
+        mtu: a.mtu,
     };
     let smallest = cfg
         .sizes
