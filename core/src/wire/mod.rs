@@ -8,8 +8,8 @@
 //!   number, fragment index and count, payload length), the payload and a CRC-16 ([`frame`]);
 //! - a **message** ([`Message`]) is a postcard body of at most [`MAX_BODY`] bytes, in one
 //!   frame or in up to 16 fragments: a robot's state with the cells it learned
-//!   ([`Message::Update`]), a digest of its map ([`Message::Digest`]) or a catch-up answer
-//!   ([`Message::CatchUp`]) ([`message`]);
+//!   ([`Message::Update`], [`Message::Final`] for its last), a digest of its map
+//!   ([`Message::Digest`]) or a catch-up answer ([`Message::CatchUp`]) ([`message`]);
 //! - cells travel packed 2 bits each over a window or run-length encoded, whichever is
 //!   smaller ([`delta`]); the catch-up exchange compares per-block digests ([`digest`]);
 //! - the [`Encoder`] writes frames into a caller's buffer; the [`Receiver`] takes any byte

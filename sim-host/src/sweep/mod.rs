@@ -98,6 +98,10 @@ pub struct SweepConfig {
     /// The radio's MTU in the decentralized conditions.
     #[serde(default = "default_mtu", skip_serializing_if = "is_default_mtu")]
     pub mtu: usize,
+    /// Rounds after which an unheard teammate's claims lapse in the decentralized conditions
+    /// (`None`: the core's default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub claim_expiry: Option<u32>,
 }
 
 fn is_default<T: Default + PartialEq>(t: &T) -> bool {
@@ -138,6 +142,7 @@ impl SweepConfig {
             agents_by_size: Vec::new(),
             comm_model: CommModel::Manhattan,
             mtu: default_mtu(),
+            claim_expiry: None,
         }
     }
 
@@ -461,7 +466,7 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                         model: cfg.comm_model,
                         loss: faults.loss,
                         mtu: cfg.mtu,
-                        expiry: None,
+                        expiry: cfg.claim_expiry,
                     };
                     let spec = MethodSpec {
                         faults: Faults::default(),

@@ -197,6 +197,10 @@ pub(crate) struct SweepArgs {
     /// Largest radio frame in bytes in the decentralized conditions (18..=255).
     #[arg(long, default_value_t = 64, allow_negative_numbers = true, value_parser = parse::mtu)]
     pub(crate) mtu: usize,
+    /// Rounds after which a teammate not heard from stops blocking its cell and holding its
+    /// goal, in the decentralized conditions (1..; default 10).
+    #[arg(long, value_name = "ROUNDS", allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
+    pub(crate) claim_expiry: Option<u32>,
 }
 
 #[derive(Args, Debug, Clone, Copy)]
@@ -327,6 +331,10 @@ pub(crate) struct CommArgs {
     /// implies --decentralized. Default: 64.
     #[arg(long, value_name = "BYTES", allow_negative_numbers = true, value_parser = parse::mtu)]
     pub(crate) mtu: Option<usize>,
+    /// Rounds after which a teammate not heard from stops blocking its cell and holding its
+    /// goal (1..; default 10); implies --decentralized.
+    #[arg(long, value_name = "ROUNDS", allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
+    pub(crate) claim_expiry: Option<u32>,
 }
 
 impl CommArgs {
@@ -336,14 +344,15 @@ impl CommArgs {
         let on = self.decentralized
             || self.comm_range.is_some()
             || self.comm_model.is_some()
-            || self.mtu.is_some();
+            || self.mtu.is_some()
+            || self.claim_expiry.is_some();
         let defaults = mazeswarm_sim::decentral::Comm::PERFECT;
         on.then(|| mazeswarm_sim::decentral::Comm {
             range: self.comm_range.and_then(|r| r.0),
             model: self.comm_model.unwrap_or_default(),
             loss,
             mtu: self.mtu.unwrap_or(defaults.mtu),
-            expiry: None,
+            expiry: self.claim_expiry,
         })
     }
 }

@@ -123,6 +123,7 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         agents_by_size: protocol.agents_by_size,
         comm_model: a.comm_model,
         mtu: a.mtu,
+        claim_expiry: a.claim_expiry,
     };
     let smallest = cfg
         .sizes
