@@ -141,6 +141,10 @@ impl<const CELLS: usize> KnownMap<CELLS> {
     /// and nothing recorded, for a cell outside the capacity).
     #[inline]
     pub fn learn(&mut self, c: Cell, t: Terrain) -> bool {
+        // A cell inside the capacity but outside this map's size is not of the map.
+        if c.index() >= self.dims.len() {
+            return false;
+        }
         let Some(b) = self.cells.get_mut(c.index()) else {
             return false;
         };
@@ -161,6 +165,9 @@ impl<const CELLS: usize> KnownMap<CELLS> {
     /// [`learn`](Self::learn) for a caller that knows whether `c` lies on the ring.
     #[inline]
     pub(crate) fn learn_on(&mut self, c: Cell, ring: bool, t: Terrain) {
+        if c.index() >= self.dims.len() {
+            return;
+        }
         let Some(b) = self.cells.get_mut(c.index()) else {
             return;
         };

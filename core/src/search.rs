@@ -174,7 +174,7 @@ fn search<const CELLS: usize>(
 #[inline]
 pub fn step_back(dims: &Dims, dist: &[u16], cur: Cell, rule: PathRule) -> Option<Cell> {
     let d = *dist.get(cur.index())?;
-    if d == 0 || d == INF {
+    if d == 0 || d == INF || cur.index() >= dims.len() {
         return None;
     }
     // One division for the cell's row and column, then the neighbours by index.
@@ -235,12 +235,13 @@ pub fn walk_back(
 /// `path[1]` of the rule's path to `goal`: the first move. `None` if the goal is the start or
 /// unreachable.
 pub fn first_step(dims: &Dims, dist: &[u16], goal: Cell, rule: PathRule) -> Option<Cell> {
-    let d = dist[goal.index()];
-    if d == 0 || d == INF {
+    let d = *dist.get(goal.index())?;
+    if d == 0 || d == INF || goal.index() >= dims.len() {
         return None;
     }
     let mut cur = goal;
-    while dist[cur.index()] > 1 {
+    // Each step back lowers the distance by one: at most `d` steps.
+    while *dist.get(cur.index())? > 1 {
         cur = step_back(dims, dist, cur, rule)?;
     }
     Some(cur)

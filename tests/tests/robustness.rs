@@ -182,3 +182,59 @@ fn lost_messages_delay_but_do_not_break_exploration() {
         "losses should usually cost rounds ({slower} of 20)"
     );
 }
+
+/// Caller input that names cells outside the map (but inside the capacity) or parameters out
+/// of range: answered with `false`, `None` or an error, never a panic or a wrong count.
+#[test]
+fn foreign_cells_and_bad_parameters_are_no_panic() {
+    use fixed::types::I16F16;
+    use mazeswarm_core::grid::Terrain;
+    use mazeswarm_core::methods::ParamError;
+    use mazeswarm_core::search::{Bfs, Blocking, PathRule, first_step, step_back};
+    use mazeswarm_core::{Dims, KnownMap};
+
+    let d = Dims::new(5, 5).unwrap();
+    let big = Dims::new(8, 8).unwrap();
+    let cell = |i: usize| big.cell_at(i).unwrap();
+    let mut map = KnownMap::<64>::new(d).unwrap();
+    let unknown = map.unknown_count();
+    // Cell 40 is inside the capacity of 64, outside the 25 cells of the map.
+    assert!(!map.learn(cell(40), Terrain::Free));
+    assert!(!map.learn(cell(63), Terrain::Wall));
+    assert_eq!(map.unknown_count(), unknown);
+    assert!(!map.is_complete());
+    for c in d.cells().filter(|&c| !d.is_ring(c)) {
+        map.learn(c, Terrain::Free);
+    }
+    assert!(map.is_complete());
+
+    let mut bfs = Box::new(Bfs::<64>::new());
+    let start = d.cell(1, 1).unwrap();
+    bfs.run_multi(&map, &[start, cell(50)], Blocking::NoAgents);
+    assert_eq!(bfs.distance(cell(50)), None);
+    let far = Dims::new(255, 255).unwrap().cell(254, 254).unwrap();
+    assert_eq!(bfs.distance(far), None);
+    assert_eq!(bfs.distance(d.cell(3, 3).unwrap()), Some(4));
+    let dist = bfs.dist();
+    for foreign in [cell(30), cell(63), far] {
+        assert_eq!(first_step(&d, dist, foreign, PathRule::Lex), None);
+        assert_eq!(step_back(&d, dist, foreign, PathRule::Lex), None);
+    }
+    assert_eq!(first_step(&d, &[], start, PathRule::Lex), None);
+
+    // HEDAC: alpha 0 is rejected by the checked constructor, and the unchecked one runs.
+    assert_eq!(
+        Hedac::<I16F16, 256>::try_new(0.0, 100).err(),
+        Some(ParamError::HedacAlpha(0.0))
+    );
+    assert!(Hedac::<f64, 256>::try_new(f64::NAN, 100).is_err());
+    assert!(Hedac::<f64, 256>::try_new(10.0, 100).is_ok());
+    // A pocket cell (1, 1) with no open neighbour: its denominator is 0 + alpha = 0.
+    let mut world = grid("#######\n#.#...#\n###.#.#\n#.....#\n#######");
+    let dims = world.dims();
+    let starts = [dims.cell(3, 1).unwrap()];
+    let mut ex: Explorer<256, 2, Hedac<I16F16, 256>> =
+        Explorer::new(&world, &starts, Hedac::new(0.0, 20), Config::default()).unwrap();
+    let Ok(reason) = ex.run(&mut world);
+    assert!(ex.rounds() > 0, "{reason:?}");
+}

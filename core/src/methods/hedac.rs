@@ -11,7 +11,7 @@ use fixed::types::I16F16;
 
 use crate::explorer::StopReason;
 use crate::grid::{Cell, Dir};
-use crate::methods::{Method, MethodKind};
+use crate::methods::{Method, MethodKind, ParamError};
 use crate::search::Bfs;
 use crate::sense::AgentId;
 use crate::team::Team;
@@ -78,7 +78,14 @@ impl FieldNum for I16F16 {
     }
     #[inline(always)]
     fn div(self, other: Self) -> Self {
-        self.saturating_div(other)
+        // A zero denominator (alpha 0 on a cell with no open neighbour) saturates instead
+        // of panicking: `saturating_div` panics on division by zero.
+        match self.checked_div(other) {
+            Some(q) => q,
+            None if other == I16F16::ZERO && self == I16F16::ZERO => I16F16::ZERO,
+            None if (self < I16F16::ZERO) != (other < I16F16::ZERO) => I16F16::MIN,
+            None => I16F16::MAX,
+        }
     }
 }
 
@@ -97,7 +104,21 @@ pub struct Hedac<T, const CELLS: usize> {
 }
 
 impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
-    /// HEDAC with `alpha` and `iterations` sweeps per round.
+    /// HEDAC with `alpha` and `iterations` sweeps per round, checked: alpha must be finite
+    /// and above 0 and `iterations` at most [`MAX_ITERATIONS`].
+    pub fn try_new(alpha: f64, iterations: u32) -> Result<Self, ParamError> {
+        if !(alpha.is_finite() && alpha > 0.0) {
+            return Err(ParamError::HedacAlpha(alpha));
+        }
+        if iterations > MAX_ITERATIONS {
+            return Err(ParamError::HedacIterations(iterations));
+        }
+        Ok(Self::new(alpha, iterations))
+    }
+
+    /// HEDAC with `alpha` and `iterations` sweeps per round, unchecked: an alpha that is not
+    /// finite and above 0 gives a meaningless field (never a panic); [`try_new`](Self::try_new)
+    /// rejects it.
     pub fn new(alpha: f64, iterations: u32) -> Self {
         Hedac {
             alpha,
