@@ -7,9 +7,8 @@
 use heapless::Vec;
 
 use crate::grid::Cell;
-use crate::methods::{Method, MethodKind, goal_step};
-use crate::search::{Bfs, Blocking, INF, PathRule};
-use crate::sense::AgentId;
+use crate::methods::{Method, MethodKind};
+use crate::search::{Bfs, Blocking, INF};
 use crate::team::Team;
 
 /// Bautin et al.'s minimum-position assignment. Holds the agents-by-cells distance table.
@@ -142,15 +141,6 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuBso<CE
                 team.set_goal(i, g);
             }
         }
-    }
-
-    fn next_cell(
-        &mut self,
-        team: &Team<CELLS, AGENTS>,
-        agent: AgentId,
-        bfs: &mut Bfs<CELLS>,
-    ) -> Option<Cell> {
-        goal_step(team, agent, bfs, PathRule::Snew)
     }
 }
 

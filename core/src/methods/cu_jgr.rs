@@ -5,10 +5,9 @@
 
 use core::f64::consts::PI;
 
-use crate::grid::Cell;
-use crate::methods::{Method, MethodKind, goal_step};
+use crate::methods::{Method, MethodKind};
 use crate::search::{Bfs, Blocking, PathRule};
-use crate::sense::{AgentId, unex};
+use crate::sense::unex;
 use crate::team::Team;
 
 /// The paper's lambda for cu_jgr.
@@ -87,13 +86,8 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuJgr {
         }
     }
 
-    fn next_cell(
-        &mut self,
-        team: &Team<CELLS, AGENTS>,
-        agent: AgentId,
-        bfs: &mut Bfs<CELLS>,
-    ) -> Option<Cell> {
-        goal_step(team, agent, bfs, PathRule::Lex)
+    fn path_rule(&self) -> PathRule {
+        PathRule::Lex
     }
 }
 

@@ -9,7 +9,7 @@ use heapless::Vec;
 
 use crate::grid::Cell;
 use crate::methods::nf::nearest;
-use crate::methods::{Method, MethodKind, goal_step};
+use crate::methods::{Method, MethodKind};
 use crate::search::{Bfs, Blocking, INF, PathRule, walk_back};
 use crate::sense::{AgentId, unex};
 use crate::team::Team;
@@ -149,15 +149,6 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
                 let _ = reserved.push(goal);
             }
         }
-    }
-
-    fn next_cell(
-        &mut self,
-        team: &Team<CELLS, AGENTS>,
-        agent: AgentId,
-        bfs: &mut Bfs<CELLS>,
-    ) -> Option<Cell> {
-        goal_step(team, agent, bfs, PathRule::Snew)
     }
 }
 

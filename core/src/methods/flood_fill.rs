@@ -3,11 +3,9 @@
 //! Every round each agent takes the first unknown cell at its smallest distance with agents
 //! not blocking (the first unknown cell if none is reachable). Path: rule NSWE.
 
-use crate::grid::Cell;
 use crate::methods::nf::nearest;
-use crate::methods::{Method, MethodKind, goal_step};
+use crate::methods::{Method, MethodKind};
 use crate::search::{Bfs, Blocking, PathRule};
-use crate::sense::AgentId;
 use crate::team::Team;
 
 /// The flood-fill baseline.
@@ -43,13 +41,8 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for FloodFil
         }
     }
 
-    fn next_cell(
-        &mut self,
-        team: &Team<CELLS, AGENTS>,
-        agent: AgentId,
-        bfs: &mut Bfs<CELLS>,
-    ) -> Option<Cell> {
-        goal_step(team, agent, bfs, PathRule::Nswe)
+    fn path_rule(&self) -> PathRule {
+        PathRule::Nswe
     }
 }
 

@@ -45,13 +45,24 @@ pub trait Method<const CELLS: usize, const AGENTS: usize> {
     /// every round.
     fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool);
 
-    /// The cell `agent` moves to now (an orthogonal neighbour), or `None` to stay.
+    /// The path rule of a goal-based method: its agents walk the shortest path to their goal
+    /// that this rule picks (docs/model.md §3). Rule SNEW unless the method says otherwise.
+    fn path_rule(&self) -> PathRule {
+        PathRule::Snew
+    }
+
+    /// The cell `agent` moves to now (an orthogonal neighbour), or `None` to stay. By
+    /// default, the goal-based move: the first step on the [`path_rule`](Self::path_rule)
+    /// path to the agent's goal, other agents blocking ([`goal_step`]), so that a goal-based
+    /// method is its assignment and its path rule and nothing else.
     fn next_cell(
         &mut self,
         team: &Team<CELLS, AGENTS>,
         agent: AgentId,
         bfs: &mut Bfs<CELLS>,
-    ) -> Option<Cell>;
+    ) -> Option<Cell> {
+        goal_step(team, agent, bfs, self.path_rule())
+    }
 
     /// How many rounds without any move (counted over the whole run) end the run, and with
     /// which reason: one round and `Stuck` for goal-based methods.

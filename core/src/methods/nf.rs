@@ -7,9 +7,8 @@ use core::ops::Range;
 
 use crate::grid::Cell;
 use crate::map::KnownMap;
-use crate::methods::{Method, MethodKind, goal_step};
+use crate::methods::{Method, MethodKind};
 use crate::search::{Bfs, Blocking, PathRule};
-use crate::sense::AgentId;
 use crate::team::Team;
 
 /// Nearest frontier.
@@ -75,13 +74,8 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Nf {
         }
     }
 
-    fn next_cell(
-        &mut self,
-        team: &Team<CELLS, AGENTS>,
-        agent: AgentId,
-        bfs: &mut Bfs<CELLS>,
-    ) -> Option<Cell> {
-        goal_step(team, agent, bfs, PathRule::Lex)
+    fn path_rule(&self) -> PathRule {
+        PathRule::Lex
     }
 }
 
