@@ -272,6 +272,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
                 goals: Vec::new(),
                 active: Vec::new(),
                 range: DEFAULT_VIEW_RANGE,
+                zone: None,
             },
             method,
             bfs: Bfs::new(),
@@ -320,6 +321,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         self.team.pos.clear();
         self.team.goals.clear();
         self.team.active.clear();
+        self.team.zone = None;
         self.pending.clear();
         e
     }
@@ -376,6 +378,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         team.pos.clear();
         team.goals.clear();
         team.active.clear();
+        team.zone = None;
         self.pending.clear();
         for &c in starts {
             // Capacity was checked above.
@@ -793,6 +796,37 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         }
         self.merged_in_round |= new > 0;
         new
+    }
+
+    /// Gives robot `me` of this replica a zone (docs/decentralized.md §12): from now on its
+    /// own goals are chosen among the cells nearest to the start of a robot it has heard
+    /// ([`zone_hear`](Self::zone_hear)), its own to begin with, while such cells remain
+    /// reachable. Call it before the first assignment, while every agent is at its start.
+    pub fn set_zone(&mut self, me: AgentId) {
+        let dims = self.team.dims();
+        let starts = self
+            .team
+            .pos
+            .iter()
+            .map(|&c| {
+                let (r, col) = dims.coords(c);
+                (r as u16, col as u16)
+            })
+            .collect();
+        self.team.zone = (me < 64).then(|| crate::team::Zone {
+            me,
+            heard: 1u64 << me,
+            starts,
+        });
+    }
+
+    /// Adds robot `j`'s region to the zone: it has been heard.
+    pub fn zone_hear(&mut self, j: AgentId) {
+        if let Some(z) = &mut self.team.zone {
+            if j < 64 {
+                z.heard |= 1u64 << j;
+            }
+        }
     }
 
     /// Overwrites what this explorer holds of `agent`: its position, goal and whether it

@@ -50,12 +50,19 @@ pub struct RobotConfig {
     /// rounds older than the turn at hand) no longer blocks cells and no longer holds its
     /// goal, until it is heard again. At least 1.
     pub expiry: u32,
+    /// Zones (docs/decentralized.md §12): while some teammate has never been heard, the
+    /// robot chooses its own goals among the cells nearest to the start of a robot it has
+    /// heard (its own to begin with), as long as it has such cells to choose. With perfect
+    /// communication every robot hears every other before the first assignment, so zones
+    /// change nothing. Off by default.
+    pub zones: bool,
 }
 
 impl Default for RobotConfig {
     fn default() -> Self {
         RobotConfig {
             expiry: DEFAULT_EXPIRY,
+            zones: false,
         }
     }
 }
@@ -65,7 +72,13 @@ impl RobotConfig {
     pub const fn with_expiry(expiry: u32) -> Self {
         RobotConfig {
             expiry: if expiry == 0 { 1 } else { expiry },
+            zones: false,
         }
+    }
+
+    /// These settings with zones on or off.
+    pub const fn with_zones(self, zones: bool) -> Self {
+        RobotConfig { zones, ..self }
     }
 }
 
@@ -237,7 +250,10 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
             });
         }
         let replan = method.kind() == MethodKind::CuMnm;
-        let replica = Explorer::blind(dims, starts, method, config)?;
+        let mut replica = Explorer::blind(dims, starts, method, config)?;
+        if robot.zones {
+            replica.set_zone(me);
+        }
         if me >= starts.len() {
             return Err(SetupError::NoSuchRobot {
                 robot: me,
@@ -513,6 +529,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
     /// Records `rep` in the roster; a final report makes its sender an obstacle for good.
     fn note(&mut self, rep: &Report) {
         let j = rep.sender;
+        if rep.round == 0 {
+            self.replica.zone_hear(j);
+        }
         if rep.done {
             self.replica.place_agent(j, rep.pos, rep.pos, false);
         }

@@ -16,6 +16,41 @@ pub struct Team<const CELLS: usize, const AGENTS: usize> {
     pub(crate) goals: Vec<Cell, AGENTS>,
     pub(crate) active: Vec<bool, AGENTS>,
     pub(crate) range: u8,
+    /// A robot's own zone on its replica (docs/decentralized.md §12); `None` for the team.
+    pub(crate) zone: Option<Zone<AGENTS>>,
+}
+
+/// A robot's zone: the cells whose nearest start (Manhattan distance, ties to the lower
+/// index) is that of a robot it has heard, its own included. While it lacks news of some
+/// teammates, the robot's own goals are chosen in its zone first.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct Zone<const AGENTS: usize> {
+    /// The robot whose choices the zone restricts.
+    pub(crate) me: AgentId,
+    /// Bit `j`: robot `j`'s region belongs to the zone.
+    pub(crate) heard: u64,
+    /// Every robot's start, `(row, col)`.
+    pub(crate) starts: Vec<(u16, u16), AGENTS>,
+}
+
+impl<const AGENTS: usize> Zone<AGENTS> {
+    /// True once every robot's region is in the zone (then it restricts nothing).
+    fn is_whole(&self) -> bool {
+        let n = self.starts.len();
+        n >= 64 || self.heard == (1u64 << n) - 1
+    }
+
+    /// The robot whose region holds `(r, c)`.
+    fn owner(&self, r: u16, c: u16) -> usize {
+        let mut best = (u32::MAX, 0);
+        for (j, &(sr, sc)) in self.starts.iter().enumerate() {
+            let d = u32::from(sr.abs_diff(r)) + u32::from(sc.abs_diff(c));
+            if d < best.0 {
+                best = (d, j);
+            }
+        }
+        best.1
+    }
 }
 
 impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
@@ -92,6 +127,26 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
                 .is_some_and(|&g| self.map.is_unknown(g))
     }
 
+    /// True if `agent`'s goal choice is restricted to a zone (a robot's own replica, while
+    /// some teammate has not been heard; docs/decentralized.md §12).
+    pub fn is_zoned(&self, agent: AgentId) -> bool {
+        self.zone
+            .as_ref()
+            .is_some_and(|z| z.me == agent && !z.is_whole())
+    }
+
+    /// True if `c` lies in `agent`'s zone (always, for an agent without one).
+    pub fn in_zone(&self, agent: AgentId, c: Cell) -> bool {
+        match &self.zone {
+            Some(z) if z.me == agent && !z.is_whole() => {
+                let (r, col) = self.dims().coords(c);
+                let j = z.owner(r as u16, col as u16);
+                j < 64 && z.heard >> j & 1 == 1
+            }
+            _ => true,
+        }
+    }
+
     /// The agents an assignment gives goals to, in order: the active ones, except those that
     /// keep their goal (see [`keeps_goal`](Self::keeps_goal)).
     pub fn to_assign(&self, initial: bool) -> impl Iterator<Item = AgentId> + '_ {
@@ -144,6 +199,7 @@ pub(crate) fn team_from_ascii<const CELLS: usize, const AGENTS: usize>(
         goals: Vec::new(),
         active: Vec::new(),
         range,
+        zone: None,
     };
     for (_, c) in agents {
         team.pos.push(c).unwrap();
@@ -151,4 +207,32 @@ pub(crate) fn team_from_ascii<const CELLS: usize, const AGENTS: usize>(
         team.active.push(true).unwrap();
     }
     team
+}
+
+#[cfg(test)]
+mod zone_tests {
+    use super::*;
+
+    #[test]
+    fn a_zone_is_the_regions_of_the_robots_heard() {
+        let mut team: Team<64, 2> = team_from_ascii("#######\n#0...1#\n#######", 1);
+        let d = team.dims();
+        let c = |col| d.cell(1, col).unwrap();
+        assert!(!team.is_zoned(0) && team.in_zone(0, c(5)));
+        team.zone = Some(Zone {
+            me: 0,
+            heard: 1,
+            starts: Vec::from_slice(&[(1, 1), (1, 5)]).unwrap(),
+        });
+        assert!(team.is_zoned(0));
+        // (1, 3) is as near to both starts: the lower index owns it.
+        assert!(team.in_zone(0, c(2)) && team.in_zone(0, c(3)));
+        assert!(!team.in_zone(0, c(4)) && !team.in_zone(0, c(5)));
+        // Only robot 0's own choices are restricted.
+        assert!(!team.is_zoned(1) && team.in_zone(1, c(2)));
+        if let Some(z) = &mut team.zone {
+            z.heard |= 2;
+        }
+        assert!(!team.is_zoned(0) && team.in_zone(0, c(5)));
+    }
 }

@@ -217,6 +217,63 @@ pub fn report(golden_dir: &Path, repeats: u32, runs: u32) -> anyhow::Result<Stri
         }
         let _ = writeln!(md, "{line}");
     }
+    md.push('\n');
+    md.push_str(&decentralized_cost(runs.div_ceil(4))?);
+    Ok(md)
+}
+
+/// Time per agent step of decentralized runs with a perfect radio (every robot its own
+/// planner, frames encoded and decoded) against the team planner's, on the same mazes: the
+/// total time of all robots over `rounds x agents`. Each robot replays its teammates' turns,
+/// so its share of a round is about the team planner's whole round.
+pub fn decentralized_cost(runs: u32) -> anyhow::Result<String> {
+    use crate::decentral::{Comm, simulate_decentralized};
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "### Decentralized planning against the team planner, 15x15, {runs} generated mazes per cell
+"
+    );
+    let _ = writeln!(
+        md,
+        "Time per agent step (all robots' time over rounds x agents) with a perfect radio, as a          multiple of the team planner's on the same mazes; the decisions are the same.
+"
+    );
+    let _ = writeln!(
+        md,
+        "| method | p=0.85, 4 agents | p=0.85, 10 agents | p=0.15, 4 agents | p=0.15, 10 agents |"
+    );
+    let _ = writeln!(md, "|---|---:|---:|---:|---:|");
+    for m in MethodKind::ALL {
+        let spec = MethodSpec::new(m);
+        let mut line = format!("| {m} |");
+        for p in [0.85, 0.15] {
+            for agents in [4usize, 10] {
+                let (mut team, mut robots) = (Timed::default(), Timed::default());
+                for run in 0..runs {
+                    let (maze, starts) =
+                        Maze::generate(15, p, agents, 0xbe9c_0000 + u64::from(run))?;
+                    let t = Clock::now();
+                    let r = simulate(&maze, &starts, &spec, Record::default())?;
+                    team.secs += t.secs();
+                    team.steps += u64::from(r.rounds) * agents as u64;
+                    let t = Clock::now();
+                    let d = simulate_decentralized(
+                        &maze,
+                        &starts,
+                        &spec,
+                        Record::default(),
+                        Comm::PERFECT,
+                    )?;
+                    robots.secs += t.secs();
+                    robots.steps += u64::from(d.comm.rounds_simulated) * agents as u64;
+                }
+                let per = |t: &Timed| t.secs / t.steps.max(1) as f64;
+                let _ = write!(line, " {:.2}x |", per(&robots) / per(&team).max(1e-15));
+            }
+        }
+        let _ = writeln!(md, "{line}");
+    }
     Ok(md)
 }
 

@@ -294,7 +294,7 @@ impl<const C: usize> Run<'_, C> {
                 i,
                 make(),
                 self.config,
-                RobotConfig::with_expiry(expiry),
+                RobotConfig::with_expiry(expiry).with_zones(self.comm.zones),
             )?));
         }
         let kind = robots

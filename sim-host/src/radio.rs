@@ -109,6 +109,9 @@ pub struct Comm {
     /// Rounds without a report after which a teammate's claims lapse (`None`: the core's
     /// default).
     pub expiry: Option<u32>,
+    /// Robots choose their goals in their zone first while some teammate is unheard
+    /// (`RobotConfig::zones`, docs/decentralized.md §12).
+    pub zones: bool,
 }
 
 impl Comm {
@@ -119,6 +122,7 @@ impl Comm {
         loss: 0.0,
         mtu: DEFAULT_MTU,
         expiry: None,
+        zones: false,
     };
 
     /// Frames reach robots within `range` (`None`: all), none lost.

@@ -19,13 +19,18 @@ fn every_golden_replays_the_same_decentralized_with_perfect_communication() {
     assert!(files.len() > 10);
     let mut failures = Vec::new();
     // At the default MTU every report is one frame; at the smallest, several.
-    for (f, mtu) in files
-        .iter()
-        .flat_map(|f| [(f, wire::DEFAULT_MTU), (f, wire::MIN_MTU)])
-    {
+    // Zones change nothing either: every robot hears every other before the first assignment.
+    for (f, mtu, zones) in files.iter().flat_map(|f| {
+        [
+            (f, wire::DEFAULT_MTU, false),
+            (f, wire::MIN_MTU, false),
+            (f, wire::DEFAULT_MTU, true),
+        ]
+    }) {
         let team: Value = serde_json::from_str(&replay_line(f).unwrap()).unwrap();
         let comm = Comm {
             mtu,
+            zones,
             ..Comm::PERFECT
         };
         let line = replay_decentralized_line(f, comm).unwrap();
@@ -118,7 +123,8 @@ proptest! {
         for kind in MethodKind::EVERY {
             let s = spec(kind, seed);
             let team = simulate(&maze, &starts, &s, Record::default()).unwrap();
-            let d = simulate_decentralized(&maze, &starts, &s, Record::default(), Comm::PERFECT)
+            let comm = Comm { zones: seed % 2 == 0, ..Comm::PERFECT };
+            let d = simulate_decentralized(&maze, &starts, &s, Record::default(), comm)
                 .unwrap();
             prop_assert_eq!(&team.trace_checksum, &d.run.trace_checksum, "{}", kind);
             prop_assert_eq!(team.rounds, d.run.rounds, "{}", kind);
@@ -184,4 +190,26 @@ fn a_robot_for_15x15_and_10_agents_fits_in_2_kib() {
     let size = size_of::<Robot<225, 10, CuNew>>();
     println!("size_of::<Robot<225, 10, CuNew>>() = {size} bytes");
     assert!(size <= 2048, "{size}");
+}
+
+/// With a short range zones do change the decisions: robots that have not heard each other
+/// keep to their own regions first (docs/decentralized.md §12); every run still ends.
+#[test]
+fn zones_keep_robots_apart_while_they_have_not_met() {
+    let mut differs = 0;
+    for seed in 1..=8u64 {
+        let (maze, starts) = Maze::generate(21, 0.15, 4, seed).unwrap();
+        let s = spec(MethodKind::CuNew, seed);
+        let run = |zones| {
+            let comm = Comm {
+                zones,
+                ..Comm::range(Some(2))
+            };
+            simulate_decentralized(&maze, &starts, &s, Record::default(), comm).unwrap()
+        };
+        let (plain, zoned) = (run(false), run(true));
+        assert_eq!(zoned.run.stopped, StopReason::Explored, "seed {seed}");
+        differs += usize::from(plain.run.trace_checksum != zoned.run.trace_checksum);
+    }
+    assert!(differs >= 6, "zones changed only {differs} of 8 runs");
 }

@@ -51,7 +51,15 @@ impl CuNew {
     ) -> Cell {
         let at = team.position(agent);
         let map = team.map();
-        let in_r = |c: Cell| map.is_unknown(c) && !reserved.contains(&c);
+        // A robot's zone (decentralized runs only) first, while it has cells to choose.
+        let zoned = team.is_zoned(agent)
+            && nearest(map, bfs, at, Blocking::Agents, |c| {
+                map.is_unknown(c) && !reserved.contains(&c) && team.in_zone(agent, c)
+            })
+            .is_some();
+        let in_r = |c: Cell| {
+            map.is_unknown(c) && !reserved.contains(&c) && (!zoned || team.in_zone(agent, c))
+        };
         let Some(near) = nearest(map, bfs, at, Blocking::Agents, in_r) else {
             return at;
         };

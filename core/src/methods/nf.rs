@@ -68,7 +68,17 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Nf {
             }
             let at = team.position(i);
             let map = team.map();
-            let goal = nearest(map, bfs, at, Blocking::Agents, |c| map.is_unknown(c))
+            // A robot's zone (decentralized runs only) first, while it has cells to choose.
+            let zoned = || {
+                nearest(map, bfs, at, Blocking::Agents, |c| {
+                    map.is_unknown(c) && team.in_zone(i, c)
+                })
+            };
+            let goal = team
+                .is_zoned(i)
+                .then(zoned)
+                .flatten()
+                .or_else(|| nearest(map, bfs, at, Blocking::Agents, |c| map.is_unknown(c)))
                 .map_or(at, |n| n.first);
             team.set_goal(i, goal);
         }

@@ -102,6 +102,9 @@ pub struct SweepConfig {
     /// (`None`: the core's default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub claim_expiry: Option<u32>,
+    /// Robots choose goals in their zone first in the decentralized conditions.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub zones: bool,
 }
 
 fn is_default<T: Default + PartialEq>(t: &T) -> bool {
@@ -143,13 +146,15 @@ impl SweepConfig {
             comm_model: CommModel::Manhattan,
             mtu: default_mtu(),
             claim_expiry: None,
+            zones: false,
         }
     }
 
     /// The follow-up paper's protocol (`sweep --preset paper2`, docs/paper2.md §1): every
     /// method on 15x15 and 31x31, p 0.85 and 0.15, 1 to 10 agents (31x31 also 15 and 20),
-    /// 500 runs, view range 2, decentralized with the range `floor(max(rows, cols) / 4)`;
-    /// the team planner on the same mazes is the reference condition.
+    /// 500 runs, view range 2, decentralized with the range `floor(max(rows, cols) / 4)` and
+    /// zones (docs/decentralized.md §12); the team planner on the same mazes is the reference
+    /// condition.
     pub fn paper2() -> SweepConfig {
         SweepConfig {
             sizes: vec![15, 31],
@@ -160,6 +165,7 @@ impl SweepConfig {
                 range: Some(CommRange::Quarter),
                 ..Faults::default()
             }],
+            zones: true,
             ..SweepConfig::paper()
         }
     }
@@ -467,6 +473,7 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                         loss: faults.loss,
                         mtu: cfg.mtu,
                         expiry: cfg.claim_expiry,
+                        zones: cfg.zones,
                     };
                     let spec = MethodSpec {
                         faults: Faults::default(),

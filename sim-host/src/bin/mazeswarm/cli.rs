@@ -201,6 +201,9 @@ pub(crate) struct SweepArgs {
     /// goal, in the decentralized conditions (1..; default 10).
     #[arg(long, value_name = "ROUNDS", allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
     pub(crate) claim_expiry: Option<u32>,
+    /// Zones in the decentralized conditions (see `run --zones`).
+    #[arg(long)]
+    pub(crate) zones: bool,
 }
 
 #[derive(Args, Debug, Clone, Copy)]
@@ -335,6 +338,10 @@ pub(crate) struct CommArgs {
     /// goal (1..; default 10); implies --decentralized.
     #[arg(long, value_name = "ROUNDS", allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
     pub(crate) claim_expiry: Option<u32>,
+    /// Zones: while a robot has not heard some teammate, it chooses its goals among the cells
+    /// nearest to the start of a robot it has heard (cu_new and nf); implies --decentralized.
+    #[arg(long)]
+    pub(crate) zones: bool,
 }
 
 impl CommArgs {
@@ -345,7 +352,8 @@ impl CommArgs {
             || self.comm_range.is_some()
             || self.comm_model.is_some()
             || self.mtu.is_some()
-            || self.claim_expiry.is_some();
+            || self.claim_expiry.is_some()
+            || self.zones;
         let defaults = mazeswarm_sim::decentral::Comm::PERFECT;
         on.then(|| mazeswarm_sim::decentral::Comm {
             range: self.comm_range.and_then(|r| r.0),
@@ -353,6 +361,7 @@ impl CommArgs {
             loss,
             mtu: self.mtu.unwrap_or(defaults.mtu),
             expiry: self.claim_expiry,
+            zones: self.zones,
         })
     }
 }

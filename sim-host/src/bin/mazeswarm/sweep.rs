@@ -124,6 +124,7 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         comm_model: a.comm_model,
         mtu: a.mtu,
         claim_expiry: a.claim_expiry,
+        zones: a.zones,
     };
     let smallest = cfg
         .sizes
