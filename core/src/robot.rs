@@ -50,11 +50,11 @@ pub struct RobotConfig {
     /// rounds older than the turn at hand) no longer blocks cells and no longer holds its
     /// goal, until it is heard again. At least 1.
     pub expiry: u32,
-    /// Zones (docs/decentralized.md §12): while some teammate has never been heard, the
-    /// robot chooses its own goals among the cells nearest to the start of a robot it has
-    /// heard (its own to begin with), as long as it has such cells to choose. With perfect
-    /// communication every robot hears every other before the first assignment, so zones
-    /// change nothing. Off by default.
+    /// Zones (docs/decentralized.md §12): the robot chooses its own goals among the cells
+    /// nearest to its start or to the start of a robot whose first view (round 0) it heard,
+    /// as long as it has such cells to choose, then anywhere. With perfect communication
+    /// every robot hears every first view before the first assignment, so zones change
+    /// nothing. Off by default.
     pub zones: bool,
 }
 
@@ -529,6 +529,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
     /// Records `rep` in the roster; a final report makes its sender an obstacle for good.
     fn note(&mut self, rep: &Report) {
         let j = rep.sender;
+        // Robots that start within range share their regions (docs/decentralized.md §12).
         if rep.round == 0 {
             self.replica.zone_hear(j);
         }
