@@ -131,17 +131,21 @@ impl MethodKind {
     /// The methods beyond the paper's seven.
     pub const BEYOND: [MethodKind; 1] = [MethodKind::CuZone];
 
-    /// Every method: the paper's seven, then those beyond it.
-    pub const EVERY: [MethodKind; 8] = [
-        MethodKind::CuNew,
-        MethodKind::Nf,
-        MethodKind::CuMnm,
-        MethodKind::CuJgr,
-        MethodKind::CuBso,
-        MethodKind::FloodFill,
-        MethodKind::Hedac,
-        MethodKind::CuZone,
-    ];
+    /// Every method: the paper's seven ([`ALL`](Self::ALL)), then those beyond it
+    /// ([`BEYOND`](Self::BEYOND)).
+    pub const EVERY: [MethodKind; Self::ALL.len() + Self::BEYOND.len()] = {
+        let mut out = [MethodKind::CuNew; Self::ALL.len() + Self::BEYOND.len()];
+        let mut i = 0;
+        while i < out.len() {
+            out[i] = if i < Self::ALL.len() {
+                Self::ALL[i]
+            } else {
+                Self::BEYOND[i - Self::ALL.len()]
+            };
+            i += 1;
+        }
+        out
+    };
 
     /// The method's name as scenario files and the CLI write it.
     pub const fn name(self) -> &'static str {
@@ -365,5 +369,21 @@ impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> Method<CELLS, A
 
     fn ends_when_unreachable(&self) -> bool {
         dispatch!(self, m => Method::<CELLS, AGENTS>::ends_when_unreachable(m))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::MethodKind;
+
+    #[test]
+    fn every_is_the_papers_seven_then_the_rest_each_once() {
+        let (all, beyond) = MethodKind::EVERY.split_at(MethodKind::ALL.len());
+        assert_eq!(all, MethodKind::ALL);
+        assert_eq!(beyond, MethodKind::BEYOND);
+        for (i, a) in MethodKind::EVERY.iter().enumerate() {
+            assert!(MethodKind::EVERY[i + 1..].iter().all(|b| b.name() != a.name()));
+            assert_eq!(a.name().parse::<MethodKind>(), Ok(*a));
+        }
     }
 }
