@@ -63,8 +63,8 @@ pub(crate) enum Preset {
     Paper,
     /// cu_new with lambda 0, 0.1, 0.2, 0.3, 0.5, 0.8, 1 on 15, 31, 63 and 127, p 0.15, 0.5
     /// and 0.85, 2, 4, 8 and 16 agents; 8000 runs per group on 15x15, 900 on 31x31, 450 on
-    /// 63x63, 220 on 127x127, enough for a 95% CI of the mean rounds narrower than 2% of the
-    /// mean (see docs/results/lambda-study).
+    /// 63x63, 220 on 127x127: a 95% CI of the best lambda's mean rounds narrower than 2% of
+    /// the mean in 44 of the 48 cells (docs/results/lambda-study; about 30 CPU-minutes).
     LambdaStudy,
     /// The follow-up paper's experiment (docs/paper2.md): every method decentralized, radio
     /// range floor(max(rows, cols) / 4), 15x15 and 31x31, p 0.85 and 0.15, 1 to 10 agents
