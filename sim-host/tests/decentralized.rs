@@ -161,3 +161,30 @@ fn a_decentralized_replay_with_perfect_radio_decides_as_the_team() {
     }
     assert_eq!(robots["frames_dropped"], 0);
 }
+
+#[test]
+fn the_paper2_preset_runs_its_protocol_and_compares_with_the_table() {
+    let out_dir = std::env::temp_dir().join(format!("mazeswarm-paper2-{}", std::process::id()));
+    // One run per group (shard 1 of 500): the protocol, not its statistics.
+    let out = bin()
+        .args([
+            "sweep", "--preset", "paper2", "--shard", "1/500", "--timing", "off", "--out",
+        ])
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let cfg: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("sweep.json")).unwrap())
+            .unwrap();
+    assert_eq!(cfg["zones"], true);
+    assert_eq!(cfg["sizes"], serde_json::json!([15, 31]));
+    assert_eq!(cfg["runs"], 500);
+    assert_eq!(cfg["faults"][0]["range"], "quarter");
+    let report = std::fs::read_to_string(out_dir.join("report.md")).unwrap();
+    assert!(report.contains("### Against the follow-up paper"));
+    assert!(report.contains("| 31x31 | 0.15 | 20 | cu_new vs CU-LVP |"));
+    assert!(!report.contains("| 15x15 | 0.15 | 20 |"));
+    assert!(out_dir.join("plots/comm-cells-31.png").exists());
+    let _ = std::fs::remove_dir_all(&out_dir);
+}

@@ -382,7 +382,11 @@ mod tests {
         assert_eq!(all, MethodKind::ALL);
         assert_eq!(beyond, MethodKind::BEYOND);
         for (i, a) in MethodKind::EVERY.iter().enumerate() {
-            assert!(MethodKind::EVERY[i + 1..].iter().all(|b| b.name() != a.name()));
+            assert!(
+                MethodKind::EVERY[i + 1..]
+                    .iter()
+                    .all(|b| b.name() != a.name())
+            );
             assert_eq!(a.name().parse::<MethodKind>(), Ok(*a));
         }
     }

@@ -124,7 +124,8 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         comm_model: a.comm_model,
         mtu: a.mtu,
         claim_expiry: a.claim_expiry,
-        zones: a.zones,
+        // The preset's zones (paper2) or the flag's.
+        zones: a.zones || protocol.zones,
     };
     let smallest = cfg
         .sizes
