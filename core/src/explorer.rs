@@ -803,21 +803,14 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
     /// ([`zone_hear`](Self::zone_hear)), its own to begin with, while such cells remain
     /// reachable. Call it before the first assignment, while every agent is at its start.
     pub fn set_zone(&mut self, me: AgentId) {
-        let dims = self.team.dims();
-        let starts = self
-            .team
-            .pos
-            .iter()
-            .map(|&c| {
-                let (r, col) = dims.coords(c);
-                (r as u16, col as u16)
-            })
-            .collect();
-        self.team.zone = (me < 64).then(|| crate::team::Zone {
-            me,
-            heard: 1u64 << me,
-            starts,
-        });
+        self.team.zone = u8::try_from(me)
+            .ok()
+            .filter(|&m| m < 64)
+            .map(|m| crate::team::Zone {
+                heard: 1u64 << m,
+                starts: self.team.pos.clone(),
+                me: m,
+            });
     }
 
     /// Adds robot `j`'s region to the zone: it has been heard.

@@ -25,12 +25,12 @@ pub struct Team<const CELLS: usize, const AGENTS: usize> {
 /// teammates, the robot's own goals are chosen in its zone first.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) struct Zone<const AGENTS: usize> {
-    /// The robot whose choices the zone restricts.
-    pub(crate) me: AgentId,
     /// Bit `j`: robot `j`'s region belongs to the zone.
     pub(crate) heard: u64,
-    /// Every robot's start, `(row, col)`.
-    pub(crate) starts: Vec<(u16, u16), AGENTS>,
+    /// Every robot's start.
+    pub(crate) starts: Vec<Cell, AGENTS>,
+    /// The robot whose choices the zone restricts (below 64).
+    pub(crate) me: u8,
 }
 
 impl<const AGENTS: usize> Zone<AGENTS> {
@@ -41,10 +41,11 @@ impl<const AGENTS: usize> Zone<AGENTS> {
     }
 
     /// The robot whose region holds `(r, c)`.
-    fn owner(&self, r: u16, c: u16) -> usize {
-        let mut best = (u32::MAX, 0);
-        for (j, &(sr, sc)) in self.starts.iter().enumerate() {
-            let d = u32::from(sr.abs_diff(r)) + u32::from(sc.abs_diff(c));
+    fn owner(&self, dims: Dims, r: usize, c: usize) -> usize {
+        let mut best = (usize::MAX, 0);
+        for (j, &s) in self.starts.iter().enumerate() {
+            let (sr, sc) = dims.coords(s);
+            let d = sr.abs_diff(r) + sc.abs_diff(c);
             if d < best.0 {
                 best = (d, j);
             }
@@ -132,15 +133,16 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
     pub fn is_zoned(&self, agent: AgentId) -> bool {
         self.zone
             .as_ref()
-            .is_some_and(|z| z.me == agent && !z.is_whole())
+            .is_some_and(|z| usize::from(z.me) == agent && !z.is_whole())
     }
 
     /// True if `c` lies in `agent`'s zone (always, for an agent without one).
     pub fn in_zone(&self, agent: AgentId, c: Cell) -> bool {
         match &self.zone {
-            Some(z) if z.me == agent && !z.is_whole() => {
-                let (r, col) = self.dims().coords(c);
-                let j = z.owner(r as u16, col as u16);
+            Some(z) if usize::from(z.me) == agent && !z.is_whole() => {
+                let dims = self.dims();
+                let (r, col) = dims.coords(c);
+                let j = z.owner(dims, r, col);
                 j < 64 && z.heard >> j & 1 == 1
             }
             _ => true,
@@ -220,9 +222,9 @@ mod zone_tests {
         let c = |col| d.cell(1, col).unwrap();
         assert!(!team.is_zoned(0) && team.in_zone(0, c(5)));
         team.zone = Some(Zone {
-            me: 0,
             heard: 1,
-            starts: Vec::from_slice(&[(1, 1), (1, 5)]).unwrap(),
+            starts: Vec::from_slice(&[c(1), c(5)]).unwrap(),
+            me: 0,
         });
         assert!(team.is_zoned(0));
         // (1, 3) is as near to both starts: the lower index owns it.
