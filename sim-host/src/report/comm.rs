@@ -365,7 +365,7 @@ fn draw(
                             })
                             .collect();
                         if !pts.is_empty() {
-                            lines.push(("CU-LVP (follow-up paper)".to_owned(), pts));
+                            lines.push(("CU-LVP, paper 2".to_owned(), pts));
                         }
                     }
                     lines.retain(|l| !l.1.is_empty());
