@@ -236,8 +236,7 @@ pub fn decentralized_cost(runs: u32) -> anyhow::Result<String> {
     );
     let _ = writeln!(
         md,
-        "Time per agent step (all robots' time over rounds x agents) with a perfect radio, as a          multiple of the team planner's on the same mazes; the decisions are the same.
-"
+        "Time per agent step (all robots' time over rounds x agents) with a perfect radio, as a multiple of the team planner's on the same mazes; the decisions are the same.\n"
     );
     let _ = writeln!(
         md,
