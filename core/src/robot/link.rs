@@ -11,7 +11,7 @@
 //!   hears a final report, or sends its own, sends a [`Message::Digest`] of its map with its
 //!   next frames if its map is then still incomplete, over as many turns as the map needs. A robot that hears a digest answers, with each of its next sends, with one
 //!   [`Message::CatchUp`] of the blocks where it knows something the asker lacks
-//!   ([`digest::select`]) until nothing is left; every robot in range merges what a catch-up
+//!   ([`wire::select`]) until nothing is left; every robot in range merges what a catch-up
 //!   carries.
 //!
 //! Everything is in fixed capacity: `PEERS` teammates at most (the team, this robot
