@@ -731,10 +731,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
 
     /// Every agent's goal, for goal-based methods.
     pub fn goals(&self) -> Option<&[Cell]> {
-        self.method
-            .kind()
-            .uses_goals()
-            .then_some(&self.team.goals[..])
+        self.method.uses_goals().then_some(&self.team.goals[..])
     }
 
     /// The method.
@@ -742,9 +739,14 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         &self.method
     }
 
-    /// Which method.
-    pub fn kind(&self) -> MethodKind {
+    /// Which built-in method (`None` for one defined elsewhere).
+    pub fn kind(&self) -> Option<MethodKind> {
         self.method.kind()
+    }
+
+    /// The method's name.
+    pub fn method_name(&self) -> &'static str {
+        self.method.name()
     }
 
     /// Rounds started so far.

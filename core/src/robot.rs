@@ -36,7 +36,7 @@ use crate::error::SetupError;
 use crate::explorer::{Config, Explorer, Step, StopReason};
 use crate::grid::{Cell, Dims, Dir, Terrain};
 use crate::map::{Knowledge, KnownMap};
-use crate::methods::{Method, MethodKind};
+use crate::methods::Method;
 use crate::sense::{AgentId, World};
 
 /// Rounds without a report after which a teammate's claims lapse, by default.
@@ -249,7 +249,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
                 max: usize::from(MAX_VIEW_RANGE),
             });
         }
-        let replan = method.kind() == MethodKind::CuMnm;
+        let replan = method.replans_every_turn();
         let mut replica = Explorer::blind(dims, starts, method, config)?;
         if robot.zones {
             replica.set_zone(me);

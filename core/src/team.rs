@@ -4,6 +4,7 @@
 
 use heapless::Vec;
 
+use crate::error::SetupError;
 use crate::grid::{Cell, Dims};
 use crate::map::KnownMap;
 use crate::sense::AgentId;
@@ -157,58 +158,109 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
     }
 }
 
-/// Builds a team from a picture of its knowledge, for the tie-break tests: `#` known wall,
-/// `.` known free, `?` unknown, a digit `k` agent `k` on a known-free cell (goal: its cell).
+impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
+    /// A team state from a picture of its knowledge, to test a method's rule by hand
+    /// (`core/examples/custom_method.rs`): `#` known wall, `.` known free, `?` unknown, a digit
+    /// `k` agent `k` on a known-free cell (its goal: its own cell); rows of equal length,
+    /// agents numbered `0..n` in any order; `range` is the view range.
+    ///
+    /// ```
+    /// use mazeswarm_core::Team;
+    /// let team: Team<64, 2> = Team::from_picture("#######\n#?.0.1#\n#######", 1).unwrap();
+    /// assert_eq!(team.len(), 2);
+    /// assert_eq!(team.map().unknown_count(), 1);
+    /// assert!(Team::<64, 2>::from_picture("#?.0.1.2#", 1).is_err());
+    /// ```
+    ///
+    /// Errors: [`SetupError::Parse`] for a picture that is empty, ragged, has another
+    /// character or too many cells; [`SetupError::TooManyAgents`] for more agents than
+    /// `AGENTS`; [`SetupError::NoAgents`] if the digits are not exactly `0..n`.
+    pub fn from_picture(text: &str, range: u8) -> Result<Self, SetupError> {
+        use crate::grid::{ParseError, Terrain};
+        let rows = || text.lines().map(str::trim).filter(|l| !l.is_empty());
+        let n_rows = rows().count();
+        let n_cols = rows().next().map_or(0, |r| r.chars().count());
+        if n_rows == 0 || n_cols == 0 {
+            return Err(ParseError::Empty.into());
+        }
+        let too_large = ParseError::TooLarge {
+            rows: n_rows,
+            cols: n_cols,
+            capacity: CELLS,
+        };
+        let dims = Dims::new(n_rows, n_cols).ok_or(too_large)?;
+        let mut map = KnownMap::new(dims).ok_or(too_large)?;
+        let mut agents: Vec<(u32, Cell), AGENTS> = Vec::new();
+        for (r, row) in rows().enumerate() {
+            let len = row.chars().count();
+            if len != n_cols {
+                return Err(ParseError::Ragged {
+                    row: r,
+                    len,
+                    expected: n_cols,
+                }
+                .into());
+            }
+            for (c, ch) in row.chars().enumerate() {
+                let cell = dims.cell(r, c).ok_or(too_large)?;
+                match ch {
+                    '#' => {
+                        map.learn(cell, Terrain::Wall);
+                    }
+                    '.' => {
+                        map.learn(cell, Terrain::Free);
+                    }
+                    '?' => {}
+                    _ => {
+                        let k =
+                            ch.to_digit(10)
+                                .ok_or(ParseError::BadChar { row: r, col: c, ch })?;
+                        map.learn(cell, Terrain::Free);
+                        map.set_occupied(cell, true);
+                        agents
+                            .push((k, cell))
+                            .map_err(|_| SetupError::TooManyAgents {
+                                agents: AGENTS + 1,
+                                capacity: AGENTS,
+                            })?;
+                    }
+                }
+            }
+        }
+        agents.sort_unstable();
+        if agents.is_empty()
+            || agents
+                .iter()
+                .enumerate()
+                .any(|(i, &(k, _))| k as usize != i)
+        {
+            return Err(SetupError::NoAgents);
+        }
+        let mut team = Team {
+            map,
+            pos: Vec::new(),
+            goals: Vec::new(),
+            active: Vec::new(),
+            range,
+            zone: None,
+        };
+        for (_, c) in agents {
+            // Within capacity: `agents` holds at most AGENTS.
+            let _ = team.pos.push(c);
+            let _ = team.goals.push(c);
+            let _ = team.active.push(true);
+        }
+        Ok(team)
+    }
+}
+
+/// [`Team::from_picture`] for the tie-break tests.
 #[cfg(test)]
 pub(crate) fn team_from_ascii<const CELLS: usize, const AGENTS: usize>(
     text: &str,
     range: u8,
 ) -> Team<CELLS, AGENTS> {
-    use crate::grid::Terrain;
-    let rows: Vec<&str, 64> = text
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty())
-        .collect();
-    let dims = Dims::new(rows.len(), rows[0].len()).unwrap();
-    let mut map = KnownMap::new(dims).unwrap();
-    let mut agents: Vec<(usize, Cell), 16> = Vec::new();
-    for (r, row) in rows.iter().enumerate() {
-        for (c, ch) in row.chars().enumerate() {
-            let cell = dims.cell(r, c).unwrap();
-            match ch {
-                '#' => {
-                    map.learn(cell, Terrain::Wall);
-                }
-                '.' => {
-                    map.learn(cell, Terrain::Free);
-                }
-                '?' => {}
-                d => {
-                    map.learn(cell, Terrain::Free);
-                    map.set_occupied(cell, true);
-                    agents
-                        .push((d.to_digit(10).unwrap() as usize, cell))
-                        .unwrap();
-                }
-            }
-        }
-    }
-    agents.sort_unstable();
-    let mut team = Team {
-        map,
-        pos: Vec::new(),
-        goals: Vec::new(),
-        active: Vec::new(),
-        range,
-        zone: None,
-    };
-    for (_, c) in agents {
-        team.pos.push(c).unwrap();
-        team.goals.push(c).unwrap();
-        team.active.push(true).unwrap();
-    }
-    team
+    Team::from_picture(text, range).unwrap()
 }
 
 #[cfg(test)]

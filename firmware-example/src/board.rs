@@ -102,7 +102,7 @@ pub fn run_suite<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENT
                 hprintln!(
                     "run binary={} method={} field={} size={} p={} agents={} seed={} rounds={} cost={} stopped={} checksum={:#018x} steps={} ticks={} blinks={}",
                     name,
-                    M::kind(&make()).name(),
+                    Method::<CELLS, AGENTS>::name(&make()),
                     field,
                     case.size,
                     case.p,

@@ -297,9 +297,9 @@ impl<const C: usize> Run<'_, C> {
                 RobotConfig::with_expiry(expiry).with_zones(self.comm.zones),
             )?));
         }
-        let kind = robots
-            .first()
-            .map_or(MethodKind::Nf, |r| r.replica().kind());
+        let (method_name, uses_goals) = robots.first().map_or(("nf", true), |r| {
+            (r.replica().method_name(), r.replica().method().uses_goals())
+        });
         let limit = self
             .config
             .round_limit
@@ -448,7 +448,7 @@ impl<const C: usize> Run<'_, C> {
             .unknown_cells()
             .filter(|c| bfs.dist().get(c.index()).is_none_or(|&d| d == INF))
             .count();
-        let goals = (self.trace && kind.uses_goals()).then(|| {
+        let goals = (self.trace && uses_goals).then(|| {
             (0..=sim_rounds)
                 .map(|r| {
                     let row: Vec<Cell> = goal_log
@@ -476,7 +476,7 @@ impl<const C: usize> Run<'_, C> {
             ..odo.activity()
         };
         let run = RunResult {
-            method: kind.name(),
+            method: method_name,
             rounds,
             cost: cost_at_union,
             stopped,

@@ -118,6 +118,7 @@ fn run_here(args: &[String]) -> Result<(), Failures> {
     // The examples are built by clippy and the tests; run them too, so they keep working.
     for (pkg, example) in [
         ("mazeswarm-core", "robot_world"),
+        ("mazeswarm-core", "custom_method"),
         ("mazeswarm-sim", "small_experiment"),
     ] {
         step(

@@ -89,8 +89,8 @@ pub(crate) fn fill_table<const CELLS: usize, const AGENTS: usize>(
 }
 
 impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuBso<CELLS, AGENTS> {
-    fn kind(&self) -> MethodKind {
-        MethodKind::CuBso
+    fn kind(&self) -> Option<MethodKind> {
+        Some(MethodKind::CuBso)
     }
 
     fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, _initial: bool) {

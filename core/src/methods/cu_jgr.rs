@@ -33,8 +33,8 @@ impl CuJgr {
 }
 
 impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuJgr {
-    fn kind(&self) -> MethodKind {
-        MethodKind::CuJgr
+    fn kind(&self) -> Option<MethodKind> {
+        Some(MethodKind::CuJgr)
     }
 
     fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {

@@ -28,8 +28,8 @@ impl<R: Rng> CuMnm<R> {
 }
 
 impl<const CELLS: usize, const AGENTS: usize, R: Rng> Method<CELLS, AGENTS> for CuMnm<R> {
-    fn kind(&self) -> MethodKind {
-        MethodKind::CuMnm
+    fn kind(&self) -> Option<MethodKind> {
+        Some(MethodKind::CuMnm)
     }
 
     fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {

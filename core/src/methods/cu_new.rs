@@ -124,8 +124,8 @@ impl CuNew {
 }
 
 impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
-    fn kind(&self) -> MethodKind {
-        MethodKind::CuNew
+    fn kind(&self) -> Option<MethodKind> {
+        Some(MethodKind::CuNew)
     }
 
     fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
@@ -190,7 +190,7 @@ mod tests {
         Method::<128, 1>::assign(&mut CuNew::default(), &mut team, &mut bfs, true);
         assert_eq!(&coords(&team)[..], &[(1, 6)]);
         // With lambda 0 both score 1: the first in row-major order wins.
-        let mut team: Team<128, 1> = team_from_ascii("###########\n#.?.0.?..#\n###########", 2);
+        let mut team: Team<128, 1> = team_from_ascii("###########\n#.?.0.?..##\n###########", 2);
         Method::<128, 1>::assign(&mut CuNew::new(0.0), &mut team, &mut bfs, true);
         assert_eq!(&coords(&team)[..], &[(1, 2)]);
     }

@@ -229,8 +229,8 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
 }
 
 impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuZone<CELLS, AGENTS> {
-    fn kind(&self) -> MethodKind {
-        MethodKind::CuZone
+    fn kind(&self) -> Option<MethodKind> {
+        Some(MethodKind::CuZone)
     }
 
     fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {

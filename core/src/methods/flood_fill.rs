@@ -13,8 +13,8 @@ use crate::team::Team;
 pub struct FloodFill;
 
 impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for FloodFill {
-    fn kind(&self) -> MethodKind {
-        MethodKind::FloodFill
+    fn kind(&self) -> Option<MethodKind> {
+        Some(MethodKind::FloodFill)
     }
 
     fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, _initial: bool) {

@@ -253,8 +253,8 @@ fn sweep<T: FieldNum>(
 impl<T: FieldNum, const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS>
     for Hedac<T, CELLS>
 {
-    fn kind(&self) -> MethodKind {
-        MethodKind::Hedac
+    fn kind(&self) -> Option<MethodKind> {
+        Some(MethodKind::Hedac)
     }
 
     fn begin_round(&mut self, team: &Team<CELLS, AGENTS>) {

@@ -33,8 +33,28 @@ pub use nf::Nf;
 
 /// An exploration method: goal assignment and the choice of each agent's next cell.
 pub trait Method<const CELLS: usize, const AGENTS: usize> {
-    /// Which method this is.
-    fn kind(&self) -> MethodKind;
+    /// Which of the built-in methods this is; `None` (the default) for a method defined
+    /// elsewhere (`core/examples/custom_method.rs`).
+    fn kind(&self) -> Option<MethodKind> {
+        None
+    }
+
+    /// The method's name in outputs: the built-in method's, or `"custom"`.
+    fn name(&self) -> &'static str {
+        self.kind().map_or("custom", MethodKind::name)
+    }
+
+    /// True if the method's agents follow goals, so that the explorer reports them (every
+    /// built-in method but HEDAC; the default for a method defined elsewhere).
+    fn uses_goals(&self) -> bool {
+        self.kind().is_none_or(MethodKind::uses_goals)
+    }
+
+    /// True if the method plans a path afresh at every turn from what it knows, so that a
+    /// robot's replica replans a teammate's reported turn too (cu_mnm's random walk back).
+    fn replans_every_turn(&self) -> bool {
+        self.kind() == Some(MethodKind::CuMnm)
+    }
 
     /// Called once at the start of every round, before any agent moves.
     fn begin_round(&mut self, team: &Team<CELLS, AGENTS>) {
@@ -342,7 +362,7 @@ macro_rules! dispatch {
 impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> Method<CELLS, AGENTS>
     for AnyMethod<CELLS, AGENTS, R>
 {
-    fn kind(&self) -> MethodKind {
+    fn kind(&self) -> Option<MethodKind> {
         dispatch!(self, m => Method::<CELLS, AGENTS>::kind(m))
     }
 

@@ -54,8 +54,8 @@ pub(crate) fn nearest<const CELLS: usize>(
 }
 
 impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Nf {
-    fn kind(&self) -> MethodKind {
-        MethodKind::Nf
+    fn kind(&self) -> Option<MethodKind> {
+        Some(MethodKind::Nf)
     }
 
     fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {

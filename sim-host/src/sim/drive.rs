@@ -39,7 +39,7 @@ pub(super) fn drive<const C: usize, const A: usize, M: Method<C, A>>(
     let coords = |cs: &[Cell]| -> Vec<[usize; 2]> {
         cs.iter().map(|&c| [dims.row(c), dims.col(c)]).collect()
     };
-    let uses_goals = ex.kind().uses_goals();
+    let uses_goals = ex.method().uses_goals();
     let mut trace = record.trace.then(Vec::new);
     let mut goals = (record.trace && uses_goals).then(Vec::new);
     let mut planning = 0.0f64;
@@ -88,7 +88,7 @@ pub(super) fn drive<const C: usize, const A: usize, M: Method<C, A>>(
     let m = Metrics::of(&ex, &truth);
     let agents = starts.len();
     Ok(RunResult {
-        method: ex.kind().name(),
+        method: ex.method_name(),
         rounds: m.rounds,
         cost: m.cost,
         stopped: stop,

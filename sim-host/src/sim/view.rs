@@ -87,7 +87,7 @@ pub(super) fn show<const C: usize, const A: usize, M: Method<C, A>>(
     truth: &Grid<C>,
 ) {
     hook(&RoundView {
-        method: ex.kind().name(),
+        method: ex.method_name(),
         round: ex.rounds(),
         cost: ex.cost(),
         coverage: ex.map().coverage(),
