@@ -289,6 +289,66 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// A robot's link takes arbitrary bytes (with a valid header and CRC or not) between its
+    /// turns: no panic, every report it gives names only the team and the map, and what it
+    /// merges into the robot's map never contradicts the truth the robot saw itself (cells
+    /// it already knew keep their values), and the robot still plays its turns.
+    #[test]
+    fn a_robots_link_takes_any_bytes(
+        frames in proptest::collection::vec(proptest::collection::vec(any::<u8>(), 0..70), 1..24),
+        fix_crc in any::<bool>(),
+        seed in any::<u64>(),
+    ) {
+        use mazeswarm_core::robot::{Heard, Link, Robot, RobotConfig};
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut world: Grid<225> = maze::generate(15, 15, 0.5, &mut rng).unwrap();
+        let d = world.dims();
+        let free: Vec<Cell> = d.cells().filter(|&c| world.is_free(c)).take(3).collect();
+        prop_assume!(free.len() == 3);
+        let mut robot: Robot<225, 4, CuNew> =
+            Robot::new(d, &free, 0, CuNew::default(), Config::default(), RobotConfig::default())
+                .unwrap();
+        let mut link = Link::<4, { wire::dirty_words(225) }>::new(0, 3, 27, d).unwrap();
+        let Ok(_) = robot.start(&mut world);
+        let before: Vec<Knowledge> = d.cells().map(|c| robot.map().knowledge(c)).collect();
+        let mut inbox = Vec::new();
+        for mut f in frames {
+            if fix_crc && f.len() >= 10 {
+                f[0] = wire::VERSION;
+                f[1] %= 3;
+                f[7] = (f.len() - 10) as u8;
+                let k = f.len() - 2;
+                let crc = wire::frame::CRC16.checksum(&f[..k]).to_le_bytes();
+                f[k..].copy_from_slice(&crc);
+            }
+            if let Heard::Report(r) = link.receive(&f, &mut robot) {
+                prop_assert!(r.sender > 0 && r.sender < 3);
+                prop_assert!(r.pos.index() < d.len() && r.goal.index() < d.len());
+                prop_assert!(r.learned.iter().all(|(c, _)| c.index() < d.len()));
+                inbox.push(r);
+            }
+        }
+        for (c, k) in d.cells().zip(before) {
+            if k != Knowledge::Unknown {
+                prop_assert_eq!(robot.map().knowledge(c), k);
+            }
+        }
+        // It goes on planning on whatever it took in, and sends what it has to send.
+        robot.catch_up(&inbox);
+        let Ok(rep) = robot.act(&mut world);
+        let mut sent = 0;
+        link.send(rep.as_ref(), robot.map(), |f| {
+            sent += 1;
+            assert!(f.len() <= 27);
+        })
+        .unwrap();
+        prop_assert!(sent >= usize::from(rep.is_some()));
+    }
+}
+
 /// A message built by hand decodes to itself at the smallest MTU.
 #[test]
 fn hand_built_messages_roundtrip() {
