@@ -590,7 +590,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
             return Some(StopReason::RoundLimit);
         }
         let waiting = self.pending.iter().any(Option::is_some);
-        if self.method.ends_when_unreachable() && !waiting && !self.unknown_reachable() {
+        if self.method.stop_policy().when_unreachable && !waiting && !self.unknown_reachable() {
             return Some(StopReason::RoundLimit);
         }
         None
@@ -610,9 +610,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         let waiting = self.pending.iter().any(Option::is_some);
         if self.moved_in_round == 0 && !self.merged_in_round && !waiting && !yielded {
             self.idle_rounds += 1;
-            let (limit, reason) = self.method.idle_stop();
-            if self.idle_rounds >= limit {
-                self.stop = Some(reason);
+            let policy = self.method.stop_policy();
+            if self.idle_rounds >= policy.idle_rounds {
+                self.stop = Some(policy.idle_reason);
                 return;
             }
         }

@@ -11,7 +11,7 @@ use fixed::types::I16F16;
 
 use crate::explorer::StopReason;
 use crate::grid::{Cell, Dir};
-use crate::methods::{Method, MethodKind, ParamError};
+use crate::methods::{Method, MethodKind, ParamError, StopPolicy};
 use crate::search::Bfs;
 use crate::sense::AgentId;
 use crate::team::Team;
@@ -287,12 +287,10 @@ impl<T: FieldNum, const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS>
         best.map(|(c, _)| c)
     }
 
-    fn idle_stop(&self) -> (u32, StopReason) {
-        (STALL_ROUNDS, StopReason::Stalled)
-    }
-
-    fn ends_when_unreachable(&self) -> bool {
-        true
+    fn stop_policy(&self) -> StopPolicy {
+        // Its agents always move: they stall rather than get stuck, and a run with nothing
+        // reachable left would never end by HEDAC's own rules.
+        StopPolicy::new(STALL_ROUNDS, StopReason::Stalled, true)
     }
 }
 

@@ -84,17 +84,39 @@ pub trait Method<const CELLS: usize, const AGENTS: usize> {
         goal_step(team, agent, bfs, self.path_rule())
     }
 
-    /// How many rounds without any move (counted over the whole run) end the run, and with
-    /// which reason: one round and `Stuck` for goal-based methods.
-    fn idle_stop(&self) -> (u32, StopReason) {
-        (1, StopReason::Stuck)
+    /// How the method's runs end besides a complete map and the round limit
+    /// ([`StopPolicy::GOALS`] unless the method says otherwise).
+    fn stop_policy(&self) -> StopPolicy {
+        StopPolicy::GOALS
     }
+}
 
-    /// True for a method whose own rules never end a run in which no unknown cell can be
-    /// reached any more (HEDAC: its agents keep moving). The explorer ends such a run with
-    /// [`StopReason::RoundLimit`] as soon as it happens instead of at the round limit.
-    fn ends_when_unreachable(&self) -> bool {
-        false
+/// How a method's runs end besides a complete map and the round limit (docs/model.md §9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct StopPolicy {
+    /// Rounds without any move (counted over the whole run) that end the run ...
+    pub idle_rounds: u32,
+    /// ... with this reason.
+    pub idle_reason: StopReason,
+    /// End the run with [`StopReason::RoundLimit`] as soon as no unknown cell can be reached,
+    /// for a method whose own rules would never end it (HEDAC: its agents keep moving).
+    pub when_unreachable: bool,
+}
+
+impl StopPolicy {
+    /// Goal-based methods: the first round in which nobody moves ends the run as `Stuck`
+    /// (nothing unknown is reachable for anyone, or everyone waits for ever).
+    pub const GOALS: StopPolicy = StopPolicy::new(1, StopReason::Stuck, false);
+
+    /// A policy: `idle_rounds` rounds without any move end the run as `idle_reason`
+    /// (at least 1 round); `when_unreachable` as [`StopPolicy::when_unreachable`].
+    pub const fn new(idle_rounds: u32, idle_reason: StopReason, when_unreachable: bool) -> Self {
+        StopPolicy {
+            idle_rounds: if idle_rounds == 0 { 1 } else { idle_rounds },
+            idle_reason,
+            when_unreachable,
+        }
     }
 }
 
@@ -383,12 +405,8 @@ impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> Method<CELLS, A
         dispatch!(self, m => m.next_cell(team, agent, bfs))
     }
 
-    fn idle_stop(&self) -> (u32, StopReason) {
-        dispatch!(self, m => Method::<CELLS, AGENTS>::idle_stop(m))
-    }
-
-    fn ends_when_unreachable(&self) -> bool {
-        dispatch!(self, m => Method::<CELLS, AGENTS>::ends_when_unreachable(m))
+    fn stop_policy(&self) -> StopPolicy {
+        dispatch!(self, m => Method::<CELLS, AGENTS>::stop_policy(m))
     }
 }
 
