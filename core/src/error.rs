@@ -3,7 +3,9 @@
 use core::fmt;
 
 use crate::grid::ParseError;
-use crate::methods::ParamError;
+
+/// The most Jacobi sweeps per round HEDAC takes (`methods::hedac::MAX_ITERATIONS`).
+pub const MAX_HEDAC_ITERATIONS: u32 = 100_000;
 
 /// Why an explorer, a maze or a placement could not be set up.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -155,3 +157,31 @@ impl fmt::Display for SetupError {
 impl core::error::Error for SetupError {}
 impl core::error::Error for ParseError {}
 impl core::error::Error for ParamError {}
+
+/// A parameter out of its range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ParamError {
+    /// Lambda must be finite and at least 0.
+    Lambda(f64),
+    /// Alpha must be finite and greater than 0.
+    HedacAlpha(f64),
+    /// At most [`MAX_HEDAC_ITERATIONS`] iterations.
+    HedacIterations(u32),
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            ParamError::Lambda(v) => write!(f, "lambda must be a finite number >= 0, got {v}"),
+            ParamError::HedacAlpha(v) => {
+                write!(f, "hedac_alpha must be a finite number > 0, got {v}")
+            }
+            ParamError::HedacIterations(v) => write!(
+                f,
+                "hedac_iterations must be at most {}, got {v}",
+                MAX_HEDAC_ITERATIONS
+            ),
+        }
+    }
+}

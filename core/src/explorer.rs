@@ -18,8 +18,6 @@
 //! assert!(ex.map().is_complete());
 //! ```
 
-use core::fmt;
-
 use heapless::Vec;
 
 use crate::error::SetupError;
@@ -29,6 +27,8 @@ use crate::methods::{Method, MethodKind};
 use crate::search::Bfs;
 use crate::sense::{AgentId, World, sense};
 use crate::team::Team;
+
+pub use crate::stop::StopReason;
 
 /// Default view range `R`.
 pub const DEFAULT_VIEW_RANGE: u8 = 2;
@@ -67,38 +67,6 @@ impl Config {
     /// nothing for that long is going round in circles.
     pub const fn default_progress_window(dims: Dims) -> u32 {
         dims.len() as u32 + 100
-    }
-}
-
-/// Why a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum StopReason {
-    /// Coverage reached 1.
-    Explored,
-    /// A round in which no agent had a path (goal-based methods).
-    Stuck,
-    /// HEDAC: the tenth round without any move.
-    Stalled,
-    /// The round limit was reached, or nothing was learned for the progress window, or (for
-    /// HEDAC, whose own rule would never end the run) no unknown cell can be reached.
-    RoundLimit,
-}
-
-impl StopReason {
-    /// The name used in outputs.
-    pub const fn name(self) -> &'static str {
-        match self {
-            StopReason::Explored => "explored",
-            StopReason::Stuck => "stuck",
-            StopReason::Stalled => "stalled",
-            StopReason::RoundLimit => "round_limit",
-        }
-    }
-}
-
-impl fmt::Display for StopReason {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
     }
 }
 

@@ -9,11 +9,11 @@ use core::fmt::Debug;
 
 use fixed::types::I16F16;
 
-use crate::explorer::StopReason;
 use crate::grid::{Cell, Dir};
 use crate::methods::{Method, MethodKind, ParamError, StopPolicy};
 use crate::search::Bfs;
 use crate::sense::AgentId;
+use crate::stop::StopReason;
 use crate::team::Team;
 
 /// The published alpha.
@@ -21,7 +21,7 @@ pub const DEFAULT_ALPHA: f64 = 10.0;
 /// The published number of Jacobi sweeps per round.
 pub const DEFAULT_ITERATIONS: u32 = 100;
 /// Largest accepted number of sweeps per round.
-pub const MAX_ITERATIONS: u32 = 100_000;
+pub const MAX_ITERATIONS: u32 = crate::error::MAX_HEDAC_ITERATIONS;
 /// Rounds without any move (over the whole run) after which HEDAC stops as `stalled`.
 pub const STALL_ROUNDS: u32 = 10;
 

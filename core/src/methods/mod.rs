@@ -7,7 +7,9 @@
 use core::fmt;
 use core::str::FromStr;
 
-use crate::explorer::StopReason;
+use crate::stop::StopReason;
+
+pub use crate::error::ParamError;
 use crate::grid::Cell;
 use crate::search::{Bfs, Blocking, PathRule, first_step};
 use crate::sense::AgentId;
@@ -266,34 +268,6 @@ impl Default for Params {
             hedac_alpha: hedac::DEFAULT_ALPHA,
             hedac_iterations: hedac::DEFAULT_ITERATIONS,
             seed: 0,
-        }
-    }
-}
-
-/// A parameter out of its range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
-pub enum ParamError {
-    /// Lambda must be finite and at least 0.
-    Lambda(f64),
-    /// Alpha must be finite and greater than 0.
-    HedacAlpha(f64),
-    /// At most [`hedac::MAX_ITERATIONS`] iterations.
-    HedacIterations(u32),
-}
-
-impl fmt::Display for ParamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            ParamError::Lambda(v) => write!(f, "lambda must be a finite number >= 0, got {v}"),
-            ParamError::HedacAlpha(v) => {
-                write!(f, "hedac_alpha must be a finite number > 0, got {v}")
-            }
-            ParamError::HedacIterations(v) => write!(
-                f,
-                "hedac_iterations must be at most {}, got {v}",
-                hedac::MAX_ITERATIONS
-            ),
         }
     }
 }

@@ -1,0 +1,36 @@
+//! Why a run ends: a leaf type, shared by the explorer, the methods' stop policies and the
+//! metrics without a module cycle.
+
+use core::fmt;
+
+/// Why a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum StopReason {
+    /// Coverage reached 1.
+    Explored,
+    /// A round in which no agent had a path (goal-based methods).
+    Stuck,
+    /// HEDAC: the tenth round without any move.
+    Stalled,
+    /// The round limit was reached, or nothing was learned for the progress window, or (for
+    /// HEDAC, whose own rule would never end the run) no unknown cell can be reached.
+    RoundLimit,
+}
+
+impl StopReason {
+    /// The name used in outputs.
+    pub const fn name(self) -> &'static str {
+        match self {
+            StopReason::Explored => "explored",
+            StopReason::Stuck => "stuck",
+            StopReason::Stalled => "stalled",
+            StopReason::RoundLimit => "round_limit",
+        }
+    }
+}
+
+impl fmt::Display for StopReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
