@@ -42,7 +42,7 @@ pub struct Config {
     /// [`Config::default_round_limit`].
     pub round_limit: Option<u32>,
     /// Rounds without any newly known cell after which a run stops with
-    /// [`StopReason::RoundLimit`] (agents going round in circles); `None` takes
+    /// [`StopReason::NoProgress`] (agents going round in circles); `None` takes
     /// [`Config::default_progress_window`].
     pub progress_window: Option<u32>,
 }
@@ -552,14 +552,15 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         if self.team.map.is_complete() {
             return Some(StopReason::Explored);
         }
-        if self.rounds >= self.round_limit
-            || self.rounds - self.last_progress >= self.progress_window
-        {
+        if self.rounds >= self.round_limit {
             return Some(StopReason::RoundLimit);
+        }
+        if self.rounds - self.last_progress >= self.progress_window {
+            return Some(StopReason::NoProgress);
         }
         let waiting = self.pending.iter().any(Option::is_some);
         if self.method.stop_policy().when_unreachable && !waiting && !self.unknown_reachable() {
-            return Some(StopReason::RoundLimit);
+            return Some(StopReason::Unreachable);
         }
         None
     }

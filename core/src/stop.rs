@@ -12,9 +12,13 @@ pub enum StopReason {
     Stuck,
     /// HEDAC: the tenth round without any move.
     Stalled,
-    /// The round limit was reached, or nothing was learned for the progress window, or (for
-    /// HEDAC, whose own rule would never end the run) no unknown cell can be reached.
+    /// The round limit was reached.
     RoundLimit,
+    /// Nothing was learned for the progress window (agents going round in circles).
+    NoProgress,
+    /// No unknown cell can be reached any more, for a method whose own rules would never end
+    /// the run (HEDAC; `StopPolicy::when_unreachable`).
+    Unreachable,
 }
 
 impl StopReason {
@@ -25,6 +29,8 @@ impl StopReason {
             StopReason::Stuck => "stuck",
             StopReason::Stalled => "stalled",
             StopReason::RoundLimit => "round_limit",
+            StopReason::NoProgress => "no_progress",
+            StopReason::Unreachable => "unreachable",
         }
     }
 }

@@ -67,7 +67,7 @@ fn grid(text: &str) -> Grid<256> {
 }
 
 /// HEDAC never ends on a map with an unreachable pocket in the published code; here it ends
-/// as `round_limit` once everything reachable is known, reporting the pocket.
+/// as `unreachable` once everything reachable is known, reporting the pocket.
 #[test]
 fn hedac_with_a_pocket_ends_and_reports_it() {
     let mut g = grid("#########\n#.......#\n#.#####.#\n#.#...#.#\n#.#####.#\n#.......#\n#########");
@@ -76,7 +76,7 @@ fn hedac_with_a_pocket_ends_and_reports_it() {
     let mut ex: Explorer<256, 2, Hedac<f64, 256>> =
         Explorer::new(&g, &starts, Hedac::new(10.0, 100), Config::default()).unwrap();
     let Ok(r) = ex.run(&mut g);
-    assert_eq!(r, StopReason::RoundLimit);
+    assert_eq!(r, StopReason::Unreachable);
     assert!(ex.rounds() < 200, "{} rounds", ex.rounds());
     assert_eq!(ex.unreachable_unknown(), 3);
     assert_eq!(ex.map().unknown_count(), 3);

@@ -101,7 +101,7 @@ pub struct StopPolicy {
     pub idle_rounds: u32,
     /// ... with this reason.
     pub idle_reason: StopReason,
-    /// End the run with [`StopReason::RoundLimit`] as soon as no unknown cell can be reached,
+    /// End the run with [`StopReason::Unreachable`] as soon as no unknown cell can be reached,
     /// for a method whose own rules would never end it (HEDAC: its agents keep moving).
     pub when_unreachable: bool,
 }

@@ -139,7 +139,7 @@ pub mod fault_label {
 }
 
 /// Serde of core's [`StopReason`] (core has no serde) by its name: `explored`, `stuck`,
-/// `stalled` or `round_limit`, as [`StopReason::name`] spells it.
+/// `stalled`, `round_limit`, `no_progress` or `unreachable`, as [`StopReason::name`] spells it.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(remote = "StopReason", rename_all = "snake_case")]
 pub enum StopReasonDef {
@@ -149,8 +149,12 @@ pub enum StopReasonDef {
     Stuck,
     /// HEDAC: the tenth round without any move.
     Stalled,
-    /// The round limit, or nothing learned for the progress window.
+    /// The round limit.
     RoundLimit,
+    /// Nothing learned for the progress window.
+    NoProgress,
+    /// Nothing unknown reachable, for HEDAC.
+    Unreachable,
 }
 
 impl MethodSpec {
@@ -212,7 +216,8 @@ pub struct RunResult {
     pub rounds: u32,
     /// Total moves.
     pub cost: u64,
-    /// Why the run ended (`explored`, `stuck`, `stalled` or `round_limit` in JSON).
+    /// Why the run ended (`explored`, `stuck`, `stalled`, `round_limit`, `no_progress` or
+    /// `unreachable` in JSON).
     #[serde(with = "StopReasonDef")]
     pub stopped: StopReason,
     /// Known interior / interior cells.
@@ -390,6 +395,8 @@ mod tests {
             StopReason::Stuck,
             StopReason::Stalled,
             StopReason::RoundLimit,
+            StopReason::NoProgress,
+            StopReason::Unreachable,
         ] {
             let mut json = Vec::new();
             StopReasonDef::serialize(&r, &mut serde_json::Serializer::new(&mut json)).unwrap();

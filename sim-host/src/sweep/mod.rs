@@ -324,7 +324,8 @@ pub struct RunRow {
     pub map_quality: f64,
     /// Known interior / interior cells.
     pub coverage: f64,
-    /// Stop reason (`explored`, `stuck`, `stalled`, `round_limit`).
+    /// Stop reason (`explored`, `stuck`, `stalled`, `round_limit`, `no_progress`,
+    /// `unreachable`).
     #[serde(with = "StopReasonDef")]
     pub stopped: StopReason,
     /// Fault setting (`none`, `fail0@10`, `loss0.2`: [`Faults::label`]).
