@@ -187,4 +187,26 @@ fn the_paper2_preset_runs_its_protocol_and_compares_with_the_table() {
     assert!(!report.contains("| 15x15 | 0.15 | 20 |"));
     assert!(out_dir.join("plots/comm-cells-31.png").exists());
     let _ = std::fs::remove_dir_all(&out_dir);
+    // --no-zones turns the preset's zones off.
+    let out = bin()
+        .args([
+            "sweep",
+            "--preset",
+            "paper2",
+            "--no-zones",
+            "--shard",
+            "1/500",
+            "--timing",
+            "off",
+            "--out",
+        ])
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let cfg: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("sweep.json")).unwrap())
+            .unwrap();
+    assert!(cfg.get("zones").is_none(), "{cfg}");
+    let _ = std::fs::remove_dir_all(&out_dir);
 }

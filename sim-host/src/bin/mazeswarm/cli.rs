@@ -202,8 +202,11 @@ pub(crate) struct SweepArgs {
     #[arg(long, value_name = "ROUNDS", allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
     pub(crate) claim_expiry: Option<u32>,
     /// Zones in the decentralized conditions (see `run --zones`).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "no_zones")]
     pub(crate) zones: bool,
+    /// No zones, even where the preset has them (`--preset paper2 --no-zones`).
+    #[arg(long)]
+    pub(crate) no_zones: bool,
 }
 
 #[derive(Args, Debug, Clone, Copy)]

@@ -124,8 +124,8 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         comm_model: a.comm_model,
         mtu: a.mtu,
         claim_expiry: a.claim_expiry,
-        // The preset's zones (paper2) or the flag's.
-        zones: a.zones || protocol.zones,
+        // The preset's zones (paper2) or the flags'.
+        zones: (a.zones || protocol.zones) && !a.no_zones,
     };
     let smallest = cfg
         .sizes
