@@ -531,8 +531,12 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
                     }
                 }
                 Turn::Reported { to, learned, .. } => {
+                    // Reported cells only fill what is unknown: what this map knows (its own
+                    // sensing, the ring) is never overwritten by a report.
                     for &(c, t) in learned {
-                        self.team.map.learn(c, t);
+                        if self.team.map.is_unknown(c) {
+                            self.team.map.learn(c, t);
+                        }
                     }
                     // An unheard turn may have moved or learned: not an idle round.
                     self.merged_in_round |= to.is_none();
@@ -763,7 +767,10 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
     pub fn learn_reported(&mut self, learned: &[(Cell, Terrain)]) -> usize {
         let mut new = 0;
         for &(c, t) in learned {
-            new += usize::from(self.team.map.learn(c, t));
+            // Only unknown cells are filled: known ones (and the ring) keep their values.
+            if self.team.map.is_unknown(c) {
+                new += usize::from(self.team.map.learn(c, t));
+            }
         }
         self.merged_in_round |= new > 0;
         new

@@ -213,3 +213,58 @@ fn zones_keep_robots_apart_while_they_have_not_met() {
     }
     assert!(differs >= 6, "zones changed only {differs} of 8 runs");
 }
+
+/// A report that contradicts what a robot knows (a damaged or lying teammate) fills only
+/// unknown cells: the robot's own knowledge and the outer ring keep their values. Found by the
+/// `link` fuzz target: reports used to overwrite known cells.
+#[test]
+fn reports_never_overwrite_what_a_robot_knows() {
+    use mazeswarm_core::grid::{Grid, Terrain};
+    use mazeswarm_core::robot::{Report, RobotConfig};
+    use mazeswarm_core::{Config, Knowledge};
+    let mut world: Grid<49> =
+        Grid::from_ascii("#######\n#.....#\n#.###.#\n#.....#\n#.#.#.#\n#.....#\n#######").unwrap();
+    let d = world.dims();
+    let starts = [d.cell(1, 1).unwrap(), d.cell(5, 5).unwrap()];
+    let mut robot: Robot<49, 2, CuNew> = Robot::new(
+        d,
+        &starts,
+        0,
+        CuNew::default(),
+        Config::default(),
+        RobotConfig::default(),
+    )
+    .unwrap();
+    let Ok(_) = robot.start(&mut world);
+    let free = d.cell(1, 2).unwrap();
+    let ring = d.cell(0, 3).unwrap();
+    assert_eq!(robot.map().knowledge(free), Knowledge::Free);
+    let mut learned = heapless::Vec::new();
+    learned.push((free, Terrain::Wall)).unwrap();
+    learned.push((ring, Terrain::Free)).unwrap();
+    learned
+        .push((d.cell(3, 3).unwrap(), Terrain::Free))
+        .unwrap();
+    let lie = Report {
+        sender: 1,
+        round: 0,
+        pos: starts[1],
+        goal: starts[1],
+        done: false,
+        learned,
+    };
+    robot.catch_up(&[lie.clone()]);
+    assert_eq!(robot.map().knowledge(free), Knowledge::Free);
+    assert_eq!(robot.map().knowledge(ring), Knowledge::Wall);
+    assert_eq!(
+        robot.map().knowledge(d.cell(3, 3).unwrap()),
+        Knowledge::Free
+    );
+    // The same through the catch-up path.
+    assert_eq!(
+        robot.learn_cells(&[(free, Terrain::Wall), (ring, Terrain::Free)]),
+        0
+    );
+    assert_eq!(robot.map().knowledge(free), Knowledge::Free);
+    assert_eq!(robot.map().knowledge(ring), Knowledge::Wall);
+}
