@@ -253,7 +253,7 @@ fn reports_never_overwrite_what_a_robot_knows() {
         done: false,
         learned,
     };
-    robot.catch_up(&[lie.clone()]);
+    robot.catch_up(std::slice::from_ref(&lie));
     assert_eq!(robot.map().knowledge(free), Knowledge::Free);
     assert_eq!(robot.map().knowledge(ring), Knowledge::Wall);
     assert_eq!(
