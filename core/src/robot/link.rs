@@ -187,7 +187,10 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
                     self.enc
                         .encode_update(round, state, map, &mut self.dirty, &mut out)?
                 };
-                self.stats.cells_sent += (before - self.dirty.len()) as u32;
+                self.stats.cells_sent = sat(
+                    self.stats.cells_sent,
+                    before.saturating_sub(self.dirty.len()),
+                );
                 count_and_emit(&mut self.stats, frames, &mut emit);
                 if self.dirty.is_empty() || self.dirty.len() == before {
                     break;
@@ -215,7 +218,7 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
                 },
             );
             let (frames, next) = self.enc.encode_digest(round, state, map, first, &mut out)?;
-            self.stats.digests_sent += 1;
+            self.stats.digests_sent = sat(self.stats.digests_sent, 1);
             count_and_emit(&mut self.stats, frames, &mut emit);
             self.digest = next;
         }
@@ -225,8 +228,11 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
             let frames = self
                 .enc
                 .encode_catch_up(round, to, map, &mut self.answer, &mut out)?;
-            self.stats.catch_ups_sent += 1;
-            self.stats.cells_sent += (before - self.answer.len()) as u32;
+            self.stats.catch_ups_sent = sat(self.stats.catch_ups_sent, 1);
+            self.stats.cells_sent = sat(
+                self.stats.cells_sent,
+                before.saturating_sub(self.answer.len()),
+            );
             count_and_emit(&mut self.stats, frames, &mut emit);
         }
         Ok(())
@@ -297,17 +303,22 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
                     }
                 }
                 new += robot.learn_cells(&chunk);
-                self.stats.cells_caught_up += new as u32;
+                self.stats.cells_caught_up = sat(self.stats.cells_caught_up, new);
                 Heard::Learned(new)
             }
         }
     }
 }
 
+/// `counter + n`, saturating: counters never wrap or panic, however long a robot runs.
+fn sat(counter: u32, n: usize) -> u32 {
+    counter.saturating_add(u32::try_from(n).unwrap_or(u32::MAX))
+}
+
 fn count_and_emit(stats: &mut LinkStats, frames: wire::Frames<'_>, emit: &mut impl FnMut(&[u8])) {
     for f in frames {
-        stats.frames_sent += 1;
-        stats.bytes_sent += f.len() as u32;
+        stats.frames_sent = sat(stats.frames_sent, 1);
+        stats.bytes_sent = sat(stats.bytes_sent, f.len());
         emit(f);
     }
 }
