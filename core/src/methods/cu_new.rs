@@ -123,6 +123,41 @@ impl CuNew {
     }
 }
 
+/// The DIFFGOAL assignment (docs/model.md §5.8), shared by cu_new and cu_zone: each agent in
+/// order that needs a goal gets `choose(team, agent, reserved)`, where `reserved` holds the
+/// unknown goals already taken (agents do not share goals while there are at least as many
+/// unknown cells as agents).
+pub(crate) fn assign_distinct<const CELLS: usize, const AGENTS: usize>(
+    team: &mut Team<CELLS, AGENTS>,
+    initial: bool,
+    mut choose: impl FnMut(&mut Team<CELLS, AGENTS>, AgentId, &[Cell]) -> Cell,
+) {
+    let distinct = team.map().unknown_count() >= team.active_agents().count();
+    // The cells removed from R: at most one per agent.
+    let mut reserved: Vec<Cell, AGENTS> = Vec::new();
+    if distinct {
+        for i in team.active_agents() {
+            let g = team.goals()[i];
+            if team.map().is_unknown(g) && !reserved.contains(&g) {
+                let _ = reserved.push(g);
+            }
+        }
+    }
+    for i in 0..team.len() {
+        if !team.is_active(i) || team.keeps_goal(i, initial) {
+            continue;
+        }
+        let at = team.position(i);
+        let goal = choose(team, i, &reserved);
+        team.set_goal(i, goal);
+        if goal != at && distinct && !reserved.contains(&goal) {
+            // Full only if an agent's kept goal and its new goal were both reserved, which
+            // needs an unknown goal in an initial assignment; R then just keeps it.
+            let _ = reserved.push(goal);
+        }
+    }
+}
+
 impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuNew)
@@ -133,30 +168,9 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
         if unknown == 0 {
             return;
         }
-        let distinct = unknown >= team.active_agents().count();
-        // The cells removed from R: at most one per agent.
-        let mut reserved: Vec<Cell, AGENTS> = Vec::new();
-        if distinct {
-            for i in team.active_agents() {
-                let g = team.goals()[i];
-                if team.map().is_unknown(g) && !reserved.contains(&g) {
-                    let _ = reserved.push(g);
-                }
-            }
-        }
-        for i in 0..team.len() {
-            if !team.is_active(i) || team.keeps_goal(i, initial) {
-                continue;
-            }
-            let at = team.position(i);
-            let goal = self.choose(team, i, bfs, &reserved);
-            team.set_goal(i, goal);
-            if goal != at && distinct && !reserved.contains(&goal) {
-                // Full only if an agent's kept goal and its new goal were both reserved,
-                // which needs an unknown goal in an initial assignment; R then just keeps it.
-                let _ = reserved.push(goal);
-            }
-        }
+        assign_distinct(team, initial, |team, i, reserved| {
+            self.choose(team, i, bfs, reserved)
+        });
     }
 }
 

@@ -20,9 +20,8 @@
 //!
 //! Memory: one distance table per agent (`AGENTS x CELLS` u16), like cu_bso's.
 
-use heapless::Vec;
-
 use crate::grid::Cell;
+use crate::methods::cu_new::assign_distinct;
 use crate::methods::{Method, MethodKind};
 use crate::search::{Bfs, Blocking, INF, PathRule, walk_back};
 use crate::sense::{AgentId, unex};
@@ -252,30 +251,13 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuZone<C
                 }
             }
         }
-        let distinct = unknown >= team.active_agents().count();
-        let mut reserved: Vec<Cell, AGENTS> = Vec::new();
-        if distinct {
-            for i in team.active_agents() {
-                let g = team.goals()[i];
-                if team.map().is_unknown(g) && !reserved.contains(&g) {
-                    let _ = reserved.push(g);
-                }
-            }
-        }
-        for i in 0..team.len() {
-            if !team.is_active(i) || team.keeps_goal(i, initial) {
-                continue;
-            }
+        assign_distinct(team, initial, |team, i, reserved| {
             let at = team.position(i);
             // An unassigned agent's old goal must not crowd its own choice.
             team.set_goal(i, at);
             bfs.run(team.map(), at, Blocking::Agents, None);
-            let goal = self.choose(team, i, bfs, &reserved);
-            team.set_goal(i, goal);
-            if goal != at && distinct && !reserved.contains(&goal) {
-                let _ = reserved.push(goal);
-            }
-        }
+            self.choose(team, i, bfs, reserved)
+        });
     }
 }
 
@@ -284,6 +266,7 @@ mod tests {
     use super::*;
     use crate::methods::CuNew;
     use crate::team::team_from_ascii;
+    use heapless::Vec;
 
     fn coords<const A: usize>(team: &Team<128, A>) -> Vec<(usize, usize), A> {
         let d = team.dims();
