@@ -46,6 +46,7 @@ pub mod metrics;
 pub mod robot;
 pub mod search;
 pub mod sense;
+pub mod serial;
 pub mod stop;
 pub mod team;
 pub mod util;

@@ -570,6 +570,24 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
         self.replica.learn_reported(cells)
     }
 
+    /// True if this robot knows every cell, counting the reports in `inbox` that it has not
+    /// taken in yet (it does at its next [`catch_up`](Self::catch_up)).
+    pub fn knows_all(&self, inbox: &[Report]) -> bool {
+        let map = self.map();
+        let unknown = map.unknown_count();
+        let carried: usize = inbox.iter().map(|r| r.learned.len()).sum();
+        if unknown == 0 || carried < unknown {
+            return unknown == 0;
+        }
+        let cells = || inbox.iter().flat_map(|r| r.learned.iter().map(|&(c, _)| c));
+        // Each unknown cell counted once, where it first appears.
+        let new = cells()
+            .enumerate()
+            .filter(|&(k, c)| map.is_unknown(c) && cells().take(k).all(|d| d != c))
+            .count();
+        new == unknown
+    }
+
     /// This robot's index in the team.
     pub fn me(&self) -> AgentId {
         self.me

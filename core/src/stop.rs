@@ -22,6 +22,26 @@ pub enum StopReason {
 }
 
 impl StopReason {
+    /// Every reason, in the order of their [`code`](Self::code)s.
+    pub const ALL: [StopReason; 6] = [
+        StopReason::Explored,
+        StopReason::Stuck,
+        StopReason::Stalled,
+        StopReason::RoundLimit,
+        StopReason::NoProgress,
+        StopReason::Unreachable,
+    ];
+
+    /// A one-byte code for the wire: its index in [`ALL`](Self::ALL).
+    pub const fn code(self) -> u8 {
+        self as u8
+    }
+
+    /// The reason of a [`code`](Self::code).
+    pub fn from_code(code: u8) -> Option<StopReason> {
+        Self::ALL.get(usize::from(code)).copied()
+    }
+
     /// The name used in outputs.
     pub const fn name(self) -> &'static str {
         match self {

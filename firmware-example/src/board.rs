@@ -169,6 +169,130 @@ pub fn print_sizes() {
     sizes!(4096, 16);
 }
 
+/// UART0 of the LM3S6965 (PL011-compatible, at 0x4000_C000), polled: the robot binary's
+/// serial port. On QEMU it is the machine's first `-serial` character device; on an
+/// EK-LM3S6965 board it is PA0 (U0Rx) and PA1 (U0Tx), through the board's USB debug port.
+#[derive(Debug)]
+pub struct Uart0 {
+    _private: (),
+}
+
+const UART0: usize = 0x4000_C000;
+const UART_DR: usize = UART0;
+const UART_FR: usize = UART0 + 0x18;
+const UART_LCRH: usize = UART0 + 0x2C;
+const UART_CTL: usize = UART0 + 0x30;
+const FR_RXFE: u32 = 1 << 4;
+const FR_TXFF: u32 = 1 << 5;
+const FR_BUSY: u32 = 1 << 3;
+/// System control: run-mode clock gating of UART0 (RCGC1 bit 0) and GPIO port A (RCGC2 bit 0).
+const RCGC1: usize = 0x400F_E104;
+const RCGC2: usize = 0x400F_E108;
+
+fn read_reg(addr: usize) -> u32 {
+    // SAFETY: `addr` is one of the UART0 or system-control registers above, which are
+    // mapped, word-aligned device registers of the LM3S6965; reading them has no side effect
+    // beyond the UART's own (DR pops the receive FIFO, as intended).
+    unsafe { core::ptr::read_volatile(addr as *const u32) }
+}
+
+fn write_reg(addr: usize, v: u32) {
+    // SAFETY: as in `read_reg`; `Uart0` is created once (`Uart0::take`), so no other code
+    // writes these registers concurrently.
+    unsafe { core::ptr::write_volatile(addr as *mut u32, v) }
+}
+
+impl Uart0 {
+    /// Clocks and enables UART0 (8N1, FIFOs on; the baud rate divisors are left at their
+    /// reset values, which QEMU ignores: set IBRD/FBRD for a real board). `None` after the
+    /// first call.
+    pub fn take() -> Option<Uart0> {
+        static TAKEN: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(false);
+        if TAKEN.swap(true, Ordering::Relaxed) {
+            return None;
+        }
+        write_reg(RCGC1, read_reg(RCGC1) | 1);
+        write_reg(RCGC2, read_reg(RCGC2) | 1);
+        write_reg(UART_CTL, 0);
+        // WLEN = 8 bits, FIFOs enabled.
+        write_reg(UART_LCRH, (0b11 << 5) | (1 << 4));
+        // UARTEN, TXE, RXE.
+        write_reg(UART_CTL, 1 | (1 << 8) | (1 << 9));
+        Some(Uart0 { _private: () })
+    }
+}
+
+impl embedded_io::ErrorType for Uart0 {
+    type Error = core::convert::Infallible;
+}
+
+impl embedded_io::Read for Uart0 {
+    /// Blocks until at least one byte has arrived, then takes what the FIFO holds.
+    fn read(&mut self, buf: &mut [u8]) -> Result<usize, Self::Error> {
+        if buf.is_empty() {
+            return Ok(0);
+        }
+        while read_reg(UART_FR) & FR_RXFE != 0 {}
+        let mut n = 0;
+        for b in buf.iter_mut() {
+            if read_reg(UART_FR) & FR_RXFE != 0 {
+                break;
+            }
+            *b = read_reg(UART_DR) as u8;
+            n += 1;
+        }
+        Ok(n)
+    }
+}
+
+impl embedded_io::Write for Uart0 {
+    fn write(&mut self, buf: &[u8]) -> Result<usize, Self::Error> {
+        for &b in buf {
+            while read_reg(UART_FR) & FR_TXFF != 0 {}
+            write_reg(UART_DR, u32::from(b));
+        }
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> Result<(), Self::Error> {
+        while read_reg(UART_FR) & FR_BUSY != 0 {}
+        Ok(())
+    }
+}
+
+/// The board's [`Meter`](crate::node::Meter): SysTick and the painted stack.
+#[derive(Debug)]
+pub struct BoardMeter {
+    calibration: u32,
+}
+
+impl BoardMeter {
+    /// Times `cortex_m::asm::delay(4_000_000)` (about 4,000,000 instructions on a
+    /// Cortex-M3) on the clock started by [`start_clock`].
+    pub fn calibrated() -> Self {
+        let t0 = ticks();
+        cortex_m::asm::delay(4_000_000);
+        let t1 = ticks();
+        BoardMeter {
+            calibration: u32::try_from(t1 - t0).unwrap_or(u32::MAX),
+        }
+    }
+}
+
+impl crate::node::Meter for BoardMeter {
+    fn ticks(&mut self) -> u64 {
+        ticks()
+    }
+
+    fn calibration(&mut self) -> u32 {
+        self.calibration
+    }
+
+    fn stack_used(&mut self) -> u32 {
+        stack_usage().0 as u32
+    }
+}
+
 #[panic_handler]
 fn panic(info: &core::panic::PanicInfo) -> ! {
     hprintln!("panic: {}", info);

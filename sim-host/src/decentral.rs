@@ -12,7 +12,7 @@ use fixed::types::I16F16;
 use mazeswarm_core::energy::{Activity, EnergyModel, Odometry};
 use mazeswarm_core::grid::{Dims, Dir, Grid, Terrain};
 use mazeswarm_core::methods::{CuBso, CuJgr, CuMnm, CuNew, CuZone, FloodFill, Hedac, Nf};
-use mazeswarm_core::robot::{DEFAULT_EXPIRY, Report, Robot, RobotConfig};
+use mazeswarm_core::robot::{DEFAULT_EXPIRY, Link, Robot, RobotConfig};
 use mazeswarm_core::search::{Bfs, Blocking, INF};
 use mazeswarm_core::sense::free_run;
 use mazeswarm_core::{
@@ -22,6 +22,7 @@ use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
 
+use crate::node::{LocalNode, Node};
 use crate::radio::Air;
 use crate::scenario::Scenario;
 use crate::sim::tier::{InTier, Tier, on_big_stack};
@@ -116,8 +117,10 @@ impl<const C: usize> World for Truth<C> {
     }
 }
 
-/// Runs one decentralized exploration of `maze` from `starts` (faults of `spec` are not
-/// applied; `record.on_round` is not called).
+/// Runs one decentralized exploration of `maze` from `starts` (of the faults of `spec`, a
+/// failed robot is applied — it neither acts nor hears from the round it fails, and stays
+/// where it is; the loss probability is the radio's, `comm.loss`; `record.on_round` is not
+/// called).
 pub fn simulate_decentralized(
     maze: &Maze,
     starts: &[(usize, usize)],
@@ -164,45 +167,10 @@ fn run_in<const C: usize, const A: usize, const W: usize>(
     trace: bool,
     comm: Comm,
 ) -> Result<DecentralResult, SimError> {
-    let grid: Grid<C> = maze.to_grid()?;
-    let dims = grid.dims();
-    let mut cells: Vec<Cell> = Vec::new();
-    for (agent, &(r, c)) in starts.iter().enumerate() {
-        cells.push(dims.cell(r, c).ok_or(SetupError::StartOutside { agent })?);
-    }
-    if cells.len() > A {
-        return Err(SetupError::TooManyAgents {
-            agents: cells.len(),
-            capacity: A,
-        }
-        .into());
-    }
-    spec.params.validate().map_err(SetupError::Param)?;
-    if let Some(c) = grid.open_ring_cell() {
-        let (row, col) = dims.coords(c);
-        return Err(SetupError::OpenBorder { row, col }.into());
-    }
-    for (agent, &c) in cells.iter().enumerate() {
-        if !grid.is_free(c) {
-            let (row, col) = dims.coords(c);
-            return Err(SetupError::StartOnWall { agent, row, col }.into());
-        }
-    }
-    let config = Config {
-        view_range: spec.view_range,
-        round_limit: spec.round_limit,
-        progress_window: None,
-    };
+    let mut cells = Vec::new();
+    let run = Run::<C>::prepare::<A>(maze, starts, spec, trace, comm, &mut cells)?;
     let p = spec.params;
     let lambda = p.lambda_for(spec.kind);
-    let run = Run {
-        grid,
-        starts: &cells,
-        config,
-        trace,
-        comm,
-        seed: p.seed,
-    };
     match (spec.kind, spec.field) {
         (MethodKind::CuNew, _) => run.go::<A, W, _>(|| CuNew::new(lambda)),
         (MethodKind::Nf, _) => run.go::<A, W, _>(|| Nf),
@@ -226,44 +194,27 @@ fn run_in<const C: usize, const A: usize, const W: usize>(
 }
 
 /// The parts of one run, passed once.
-struct Run<'a, const C: usize> {
+pub(crate) struct Run<'a, const C: usize> {
     grid: Grid<C>,
     starts: &'a [Cell],
     config: Config,
     trace: bool,
     comm: Comm,
     seed: u64,
+    /// `(robot, round)`: the robot fails before that round (`--fail`).
+    fail: Option<(usize, u32)>,
 }
 
-/// True if `robot` knows every cell, counting the reports it has received and not yet
-/// processed (it takes them in at the start of its next turn).
-fn knows_all<const C: usize, const A: usize, M: Method<C, A>>(
-    robot: &Robot<C, A, M>,
-    inbox: &[Report],
-) -> bool {
-    let map = robot.map();
-    if map.is_complete() {
-        return true;
-    }
-    let heard: std::collections::HashSet<Cell> = inbox
-        .iter()
-        .flat_map(|r| r.learned.iter().map(|&(c, _)| c))
-        .filter(|&c| map.is_unknown(c))
-        .collect();
-    heard.len() == map.unknown_count()
-}
-
-/// Which cells some robot knows.
-fn union_map<const C: usize, const A: usize, M: Method<C, A>>(
-    dims: Dims,
-    robots: &[Box<Robot<C, A, M>>],
-) -> KnownMap<C> {
+/// Which cells some robot that has not failed knows.
+fn union_map<const C: usize, N: Node<C>>(dims: Dims, nodes: &[N], dead: &[bool]) -> KnownMap<C> {
     let mut u = KnownMap::<C>::empty();
     u.reset(dims);
     for c in dims.cells() {
-        let known = robots
+        let known = nodes
             .iter()
-            .map(|r| r.map().knowledge(c))
+            .zip(dead)
+            .filter(|&(_, &d)| !d)
+            .map(|(n, _)| n.knowledge(c))
             .find(|&k| k != Knowledge::Unknown);
         match known {
             Some(Knowledge::Free) => {
@@ -278,6 +229,73 @@ fn union_map<const C: usize, const A: usize, M: Method<C, A>>(
     u
 }
 
+impl<'a, const C: usize> Run<'a, C> {
+    /// Checks a run's setup (as the team planner does) and gathers its parts; `cells`
+    /// receives the starts as cells.
+    pub(crate) fn prepare<const A: usize>(
+        maze: &Maze,
+        starts: &[(usize, usize)],
+        spec: &MethodSpec,
+        trace: bool,
+        comm: Comm,
+        cells: &'a mut Vec<Cell>,
+    ) -> Result<Self, SimError> {
+        let grid: Grid<C> = maze.to_grid()?;
+        let dims = grid.dims();
+        cells.clear();
+        for (agent, &(r, c)) in starts.iter().enumerate() {
+            cells.push(dims.cell(r, c).ok_or(SetupError::StartOutside { agent })?);
+        }
+        if cells.len() > A {
+            return Err(SetupError::TooManyAgents {
+                agents: cells.len(),
+                capacity: A,
+            }
+            .into());
+        }
+        spec.params.validate().map_err(SetupError::Param)?;
+        if let Some(c) = grid.open_ring_cell() {
+            let (row, col) = dims.coords(c);
+            return Err(SetupError::OpenBorder { row, col }.into());
+        }
+        for (agent, &c) in cells.iter().enumerate() {
+            if !grid.is_free(c) {
+                let (row, col) = dims.coords(c);
+                return Err(SetupError::StartOnWall { agent, row, col }.into());
+            }
+        }
+        let config = Config {
+            view_range: spec.view_range,
+            round_limit: spec.round_limit,
+            progress_window: None,
+        };
+        Ok(Run {
+            grid,
+            starts: cells,
+            config,
+            trace,
+            comm,
+            seed: spec.params.seed,
+            fail: spec.faults.fail,
+        })
+    }
+
+    /// The starts.
+    pub(crate) fn starts(&self) -> &[Cell] {
+        self.starts
+    }
+
+    /// The maze.
+    pub(crate) fn grid(&self) -> &Grid<C> {
+        &self.grid
+    }
+
+    /// The explorer's settings.
+    pub(crate) fn config(&self) -> Config {
+        self.config
+    }
+}
+
 impl<const C: usize> Run<'_, C> {
     fn go<const A: usize, const W: usize, M: Method<C, A>>(
         self,
@@ -286,20 +304,46 @@ impl<const C: usize> Run<'_, C> {
         let dims = self.grid.dims();
         let n = self.starts.len();
         let expiry = self.comm.expiry.unwrap_or(DEFAULT_EXPIRY);
-        let mut robots: Vec<Box<Robot<C, A, M>>> = Vec::with_capacity(n);
+        let mut nodes: Vec<LocalNode<C, A, W, M>> = Vec::with_capacity(n);
         for i in 0..n {
-            robots.push(Box::new(Robot::new(
+            let robot = Robot::new(
                 dims,
                 self.starts,
                 i,
                 make(),
                 self.config,
                 RobotConfig::with_expiry(expiry).with_zones(self.comm.zones),
-            )?));
+            )?;
+            let link = Link::new(i, n, self.comm.mtu, dims).ok_or_else(|| {
+                SimError::Radio(format!(
+                    "no radio link for {n} robots with an MTU of {} on a {}x{} map",
+                    self.comm.mtu,
+                    dims.rows(),
+                    dims.cols()
+                ))
+            })?;
+            nodes.push(LocalNode::new(robot, link));
         }
-        let (method_name, uses_goals) = robots.first().map_or(("nf", true), |r| {
-            (r.replica().method_name(), r.replica().method().uses_goals())
+        let (method_name, uses_goals) = nodes.first().map_or(("nf", true), |r| {
+            let replica = r.robot().replica();
+            (replica.method_name(), replica.method().uses_goals())
         });
+        match self.drive(&mut nodes, method_name, uses_goals) {
+            Ok(r) => Ok(r),
+            Err(e) => match e {},
+        }
+    }
+
+    /// Plays a decentralized run with `nodes`, robot `i` being `nodes[i]`, wherever they run:
+    /// the host is the world and the radio.
+    pub(crate) fn drive<N: Node<C>>(
+        self,
+        nodes: &mut [N],
+        method_name: &'static str,
+        uses_goals: bool,
+    ) -> Result<DecentralResult, N::Error> {
+        let dims = self.grid.dims();
+        let n = self.starts.len();
         let limit = self
             .config
             .round_limit
@@ -309,80 +353,89 @@ impl<const C: usize> Run<'_, C> {
             grid: self.grid,
             pos: self.starts.to_vec(),
         };
-        let mut air = Air::<A, W>::new(self.comm, n, dims, self.seed).map_err(SimError::Radio)?;
-        let mut inbox: Vec<Vec<Report>> = vec![Vec::new(); n];
+        let mut air = Air::new(self.comm, self.seed);
+        let mut frames: Vec<Vec<u8>> = Vec::new();
+        // Robots that failed (`--fail`): they neither act nor hear, and stay where they are.
+        let mut dead = vec![false; n];
         let coords = |cs: &[Cell]| -> Vec<[usize; 2]> {
             cs.iter().map(|&c| [dims.row(c), dims.col(c)]).collect()
         };
         let mut planning = 0.0f64;
         for i in 0..n {
+            frames.clear();
+            let before = nodes[i].link_stats();
             let t = Instant::now();
-            let rep = match robots[i].start(&mut truth) {
-                Ok(r) => r,
-                Err(Blocked) => continue,
-            };
+            nodes[i].start(&mut truth, &mut frames)?;
             planning += t.elapsed().as_secs_f64();
-            air.broadcast(
-                &truth_grid,
-                i,
-                Some(&rep),
-                &mut robots,
-                &truth.pos,
-                &mut inbox,
-            )?;
+            let sent = (before, nodes[i].link_stats());
+            air.carry(&truth_grid, i, &frames, sent, nodes, &truth.pos, &dead)?;
         }
-        let complete = |robots: &[Box<Robot<C, A, M>>]| union_map(dims, robots).is_complete();
-        let mut union_round = complete(&robots).then_some(0);
-        let mut all_know = robots.iter().all(|r| r.map().is_complete()).then_some(0);
+        let complete = |nodes: &[N], dead: &[bool]| union_map(dims, nodes, dead).is_complete();
+        let knows_all = |nodes: &mut [N], dead: &[bool]| -> Result<bool, N::Error> {
+            for (node, &d) in nodes.iter_mut().zip(dead) {
+                if !d && !node.knows_all()? {
+                    return Ok(false);
+                }
+            }
+            Ok(true)
+        };
+        let any_pending = |nodes: &mut [N], dead: &[bool]| -> Result<bool, N::Error> {
+            for (node, &d) in nodes.iter_mut().zip(dead) {
+                if !d && node.pending()? {
+                    return Ok(true);
+                }
+            }
+            Ok(false)
+        };
+        let mut union_round = complete(nodes, &dead).then_some(0);
+        let mut all_know = knows_all(nodes, &dead)?.then_some(0);
         let mut goal_log: Vec<Vec<(u32, Cell)>> = vec![Vec::new(); n];
         let mut positions: Vec<Vec<Cell>> = Vec::new();
         let mut hash = mazeswarm_core::metrics::TraceHash::new();
-        let mut odo = Odometry::<A>::new(n);
+        let mut odo = Odometry::<{ crate::scenario::MAX_AGENTS }>::new(n);
         let (mut cost, mut cost_at_union) = (0u64, 0u64);
         let mut round = 0u32;
         let mut capped = false;
         let mut talk_rounds = 0u32;
         // Stopped robots still listen and answer digests: the simulation goes on while any
         // robot works or has a catch-up message to send.
-        while robots.iter().any(|r| !r.is_done()) || air.any_pending(&robots) {
+        while nodes.iter().zip(&dead).any(|(r, &d)| !d && !r.is_done())
+            || any_pending(nodes, &dead)?
+        {
             if round > limit {
                 capped = true;
                 break;
             }
             round += 1;
+            for (i, (node, d)) in nodes.iter_mut().zip(dead.iter_mut()).enumerate() {
+                let failed = self.fail.is_some_and(|(a, r)| a == i && r <= round);
+                if !*d && (failed || !node.alive(round)) {
+                    *d = true;
+                }
+            }
             let before = truth.pos.clone();
             let mut acted = vec![false; n];
             for i in 0..n {
-                let heard = std::mem::take(&mut inbox[i]);
+                if dead[i] {
+                    continue;
+                }
                 let t = Instant::now();
-                let robot = &mut robots[i];
-                robot.catch_up(&heard);
-                let ended = robot.ended_round();
+                let (ended, goal) = nodes[i].catch_up()?;
                 if goal_log[i].last().is_none_or(|&(r, _)| r < ended) {
-                    goal_log[i].push((ended, robot.goal()));
+                    goal_log[i].push((ended, goal));
                 }
-                // A refused move is the robot's own business; `act` never fails on it.
-                let rep = robot.act(&mut truth).unwrap_or_default();
+                frames.clear();
+                let sent_before = nodes[i].link_stats();
+                acted[i] = nodes[i].act(&mut truth, &mut frames)?;
                 planning += t.elapsed().as_secs_f64();
-                if let Some(rep) = &rep {
-                    acted[i] = !rep.done;
-                }
-                if rep.is_some() || air.has_pending(i, &robots) {
-                    air.broadcast(
-                        &truth_grid,
-                        i,
-                        rep.as_ref(),
-                        &mut robots,
-                        &truth.pos,
-                        &mut inbox,
-                    )?;
-                }
+                let sent = (sent_before, nodes[i].link_stats());
+                air.carry(&truth_grid, i, &frames, sent, nodes, &truth.pos, &dead)?;
             }
             if !acted.iter().any(|&a| a) {
-                if all_know.is_none() && robots.iter().zip(&inbox).all(|(r, b)| knows_all(r, b)) {
+                if all_know.is_none() && knows_all(nodes, &dead)? {
                     all_know = Some(round);
                 }
-                if air.any_pending(&robots) {
+                if any_pending(nodes, &dead)? {
                     // A round of messages only: the robots stand still, off the trace.
                     talk_rounds += 1;
                     continue;
@@ -400,11 +453,11 @@ impl<const C: usize> Run<'_, C> {
             positions.push(truth.pos.clone());
             if union_round.is_none() {
                 cost_at_union = cost;
-                if complete(&robots) {
+                if complete(nodes, &dead) {
                     union_round = Some(round);
                 }
             }
-            if all_know.is_none() && robots.iter().zip(&inbox).all(|(r, b)| knows_all(r, b)) {
+            if all_know.is_none() && knows_all(nodes, &dead)? {
                 all_know = Some(round);
             }
         }
@@ -413,26 +466,27 @@ impl<const C: usize> Run<'_, C> {
         }
         let sim_rounds = positions.len() as u32;
         let rounds_simulated = sim_rounds + talk_rounds;
+        // Failed robots report nothing.
+        let mut summaries = Vec::with_capacity(n);
+        for (node, &d) in nodes.iter_mut().zip(&dead) {
+            summaries.push(if d { None } else { Some(node.summary()?) });
+        }
+        let live = || summaries.iter().flatten();
         // Rounds as the team planner counts them: the union's completion, or when the last
         // robot's planner stopped.
-        let last = robots
-            .iter()
-            .map(|r| r.replica().rounds())
-            .max()
-            .unwrap_or(0);
+        let last = live().map(|s| s.rounds).max().unwrap_or(0);
         let rounds = union_round.unwrap_or(last);
         let stopped = if union_round.is_some() {
             StopReason::Explored
         } else if capped {
             StopReason::RoundLimit
         } else {
-            robots
-                .iter()
-                .filter(|r| r.replica().rounds() == last)
-                .find_map(|r| r.stop_reason())
+            live()
+                .filter(|s| s.rounds == last)
+                .find_map(|s| s.stop)
                 .unwrap_or(StopReason::RoundLimit)
         };
-        let union = union_map(dims, &robots);
+        let union = union_map(dims, nodes, &dead);
         let known_interior = union.known_interior();
         let interior = dims.interior_len();
         let ratio = |a: usize| {
@@ -465,8 +519,7 @@ impl<const C: usize> Run<'_, C> {
                 })
                 .collect()
         });
-        let stats = robots.iter().map(|r| r.stats());
-        let (lapses, bumps) = stats.fold((0u64, 0u64), |(l, b), s| {
+        let (lapses, bumps) = live().fold((0u64, 0u64), |(l, b), s| {
             (l + u64::from(s.lapses), b + u64::from(s.bumps))
         });
         let on_air = air.stats();
@@ -490,11 +543,7 @@ impl<const C: usize> Run<'_, C> {
             unknown_left: union.unknown_count(),
             unreachable_left,
             messages_delayed: 0,
-            cycles_broken: robots
-                .iter()
-                .map(|r| r.replica().cycles_broken())
-                .max()
-                .unwrap_or(0),
+            cycles_broken: live().map(|s| s.cycles_broken).max().unwrap_or(0),
             trace_checksum: format!("{:#018x}", hash.value()),
             activity,
             energy_j: EnergyModel::default().joules(&activity),
@@ -524,9 +573,12 @@ impl<const C: usize> Run<'_, C> {
             cells_caught_up: on_air.cells_caught_up,
             lapses,
             bumps,
-            robot_stops: robots
+            robot_stops: summaries
                 .iter()
-                .map(|r| r.stop_reason().map_or("none", StopReason::name))
+                .map(|s| match s {
+                    None => "failed",
+                    Some(s) => s.stop.map_or("none", StopReason::name),
+                })
                 .collect(),
         };
         Ok(DecentralResult { run, comm })

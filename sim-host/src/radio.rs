@@ -1,15 +1,18 @@
 //! The simulated radio of decentralized runs (docs/decentralized.md §8): who hears a frame
 //! (a range in Manhattan distance, optionally only along a line of sight through free
-//! cells), frames lost on the air, and each robot's wire link (core's [`Link`]) that turns
-//! its reports into frames of at most the MTU and the frames it hears back into reports.
+//! cells) and frames lost on the air. Each robot's own wire link (core's
+//! [`Link`](mazeswarm_core::robot::Link), in its [`Node`]) turns its reports into frames of at
+//! most the MTU and the frames it hears back into reports.
 
-use mazeswarm_core::grid::{Dims, Grid};
-use mazeswarm_core::robot::{Heard, Link, Report, Robot};
-use mazeswarm_core::wire::{DEFAULT_MTU, EncodeError};
-use mazeswarm_core::{Cell, Method};
+use mazeswarm_core::Cell;
+use mazeswarm_core::grid::Grid;
+use mazeswarm_core::robot::LinkStats;
+use mazeswarm_core::wire::DEFAULT_MTU;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
+
+use crate::node::{Node, Took};
 
 /// Which pairs of robots within range hear each other.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -224,37 +227,21 @@ pub struct AirStats {
     pub rejected: u64,
 }
 
-/// The air and every robot's link.
-pub(crate) struct Air<const A: usize, const W: usize> {
+/// The air: who hears a frame, and frames lost on the way.
+pub(crate) struct Air {
     comm: Comm,
     rng: Xoshiro256PlusPlus,
-    links: Vec<Box<Link<A, W>>>,
-    frames: Vec<Vec<u8>>,
     stats: AirStats,
 }
 
-impl<const A: usize, const W: usize> Air<A, W> {
-    /// The radio of a team of `team` on a map of `dims`; `None` if the MTU is out of range.
-    pub(crate) fn new(comm: Comm, team: usize, dims: Dims, seed: u64) -> Result<Self, String> {
-        let mut links = Vec::with_capacity(team);
-        for me in 0..team {
-            let link = Link::new(me, team, comm.mtu, dims).ok_or_else(|| {
-                format!(
-                    "no radio link for {team} robots with an MTU of {} on a {}x{} map",
-                    comm.mtu,
-                    dims.rows(),
-                    dims.cols()
-                )
-            })?;
-            links.push(Box::new(link));
-        }
-        Ok(Air {
+impl Air {
+    /// The radio of a run seeded by `seed`.
+    pub(crate) fn new(comm: Comm, seed: u64) -> Self {
+        Air {
             comm,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x7261_6469_6f6c_6f73),
-            links,
-            frames: Vec::new(),
             stats: AirStats::default(),
-        })
+        }
     }
 
     /// What was carried so far.
@@ -262,46 +249,20 @@ impl<const A: usize, const W: usize> Air<A, W> {
         self.stats
     }
 
-    /// True if robot `i` (of `robots`) has a digest or a catch-up answer to send.
-    pub(crate) fn has_pending<const C: usize, M: Method<C, A>>(
-        &self,
-        i: usize,
-        robots: &[Box<Robot<C, A, M>>],
-    ) -> bool {
-        self.links
-            .get(i)
-            .zip(robots.get(i))
-            .is_some_and(|(l, r)| l.has_pending(r.map()))
-    }
-
-    /// True if any robot has something to send.
-    pub(crate) fn any_pending<const C: usize, M: Method<C, A>>(
-        &self,
-        robots: &[Box<Robot<C, A, M>>],
-    ) -> bool {
-        (0..robots.len()).any(|i| self.has_pending(i, robots))
-    }
-
-    /// Robot `sender` broadcasts `report` (if any) and its due catch-up messages from where
-    /// the robots are now (`pos`); every robot that hears a frame takes it in (`inbox` gets
-    /// the reports, catch-up cells go straight into the robot's map).
-    pub(crate) fn broadcast<const C: usize, M: Method<C, A>>(
+    /// Robot `sender` has just sent `frames` (its link counted them from `before` to
+    /// `after`) from where the robots are now (`pos`): every robot that hears a frame, and is
+    /// not `deaf`, takes it in.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn carry<const C: usize, N: Node<C>>(
         &mut self,
         grid: &Grid<C>,
         sender: usize,
-        report: Option<&Report>,
-        robots: &mut [Box<Robot<C, A, M>>],
+        frames: &[Vec<u8>],
+        (before, after): (LinkStats, LinkStats),
+        nodes: &mut [N],
         pos: &[Cell],
-        inbox: &mut [Vec<Report>],
-    ) -> Result<(), EncodeError> {
-        let (Some(link), Some(robot)) = (self.links.get_mut(sender), robots.get(sender)) else {
-            return Ok(());
-        };
-        let before = *link.stats();
-        let frames = &mut self.frames;
-        frames.clear();
-        link.send(report, robot.map(), |f| frames.push(f.to_vec()))?;
-        let after = *link.stats();
+        deaf: &[bool],
+    ) -> Result<(), N::Error> {
         self.stats.frames += u64::from(after.frames_sent - before.frames_sent);
         self.stats.bytes += u64::from(after.bytes_sent - before.bytes_sent);
         self.stats.cells += u64::from(after.cells_sent - before.cells_sent);
@@ -310,15 +271,13 @@ impl<const A: usize, const W: usize> Air<A, W> {
             return Ok(());
         };
         for (j, &at) in pos.iter().enumerate() {
-            if j == sender || !self.comm.hears(grid, from, at) {
+            if j == sender || deaf.get(j) == Some(&true) || !self.comm.hears(grid, from, at) {
                 continue;
             }
-            let (Some(link), Some(robot), Some(inbox)) =
-                (self.links.get_mut(j), robots.get_mut(j), inbox.get_mut(j))
-            else {
+            let Some(node) = nodes.get_mut(j) else {
                 continue;
             };
-            for f in &self.frames {
+            for f in frames {
                 if self.comm.loss > 0.0 && mazeswarm_core::unit_f64(&mut self.rng) < self.comm.loss
                 {
                     self.stats.dropped += 1;
@@ -326,11 +285,10 @@ impl<const A: usize, const W: usize> Air<A, W> {
                 }
                 self.stats.received += 1;
                 self.stats.bytes_received += f.len() as u64;
-                match link.receive(f, robot) {
-                    Heard::Report(r) => inbox.push(r),
-                    Heard::Learned(n) => self.stats.cells_caught_up += n as u64,
-                    Heard::Nothing => {}
-                    Heard::Dropped(_) => self.stats.rejected += 1,
+                match node.hear(f)? {
+                    Took::Report | Took::Nothing => {}
+                    Took::Learned(n) => self.stats.cells_caught_up += n as u64,
+                    Took::Rejected => self.stats.rejected += 1,
                 }
             }
         }

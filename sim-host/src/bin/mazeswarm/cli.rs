@@ -49,6 +49,14 @@ pub(crate) enum Command {
     Sweep(SweepArgs),
     /// Join the outputs of `sweep --shard K/N` runs into the outputs of a single sweep.
     Merge(MergeArgs),
+    /// Hardware in the loop: one generated maze explored with every robot's planner on its
+    /// own emulated Cortex-M (QEMU lm3s6965evb running the `robot` firmware), over serial.
+    ///
+    /// Takes run's flags and prints what `run --comm-range ...` prints for them (the same
+    /// rounds, cost, trace checksum and communication, or the firmware decided differently),
+    /// plus each robot firmware's figures. `cargo xtask hil` builds the firmware and checks
+    /// the match. Example: mazeswarm hil --firmware robot.elf --agents 3 --comm-range 3
+    Hil(HilArgs),
     /// Rebuild summary.csv, copeland.csv, the plots and report.md from a sweep's runs.csv.
     Report(ReportArgs),
     /// Measurements behind BENCHMARKS.md (Markdown on stdout).
@@ -316,6 +324,27 @@ pub(crate) struct RunArgs {
     pub(crate) comm: CommArgs,
     #[command(flatten)]
     pub(crate) gif: GifArgs,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct HilArgs {
+    #[command(flatten)]
+    pub(crate) run: RunArgs,
+    /// The robot firmware's ELF: firmware-example's `robot` binary, built for
+    /// thumbv7m-none-eabi (`cargo xtask hil` builds it and passes it here).
+    #[arg(long, value_name = "ELF")]
+    pub(crate) firmware: PathBuf,
+    /// The emulator (default: $QEMU_SYSTEM_ARM, or qemu-system-arm on the PATH).
+    #[arg(long, value_name = "PROGRAM")]
+    pub(crate) qemu: Option<PathBuf>,
+    /// Kill robot K's emulator at the start of round R: the run finds it gone and treats it
+    /// as failed, as --fail K:R does.
+    #[arg(long, value_name = "K:R", allow_negative_numbers = true, value_parser = parse::fail)]
+    pub(crate) kill: Option<(usize, u32)>,
+    /// Inject a burst of random bytes on robot K's serial line before each of its turns; its
+    /// firmware drops and counts them, and decides as without them.
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub(crate) garbage: Option<usize>,
 }
 
 /// One planner per robot, each with its own map, talking over a radio (docs/decentralized.md).

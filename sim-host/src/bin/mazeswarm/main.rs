@@ -6,6 +6,7 @@
 
 mod bench;
 mod cli;
+mod hil;
 mod maze;
 mod merge;
 mod output;
@@ -51,6 +52,7 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Maze(a) => maze::maze(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Merge(a) => merge::merge(&a),
+        Command::Hil(a) => hil::hil(&a),
         Command::Report(a) => report::report(&a),
         Command::Bench(b) => bench::bench(b),
     }

@@ -20,8 +20,11 @@ impl ParamArgs {
     }
 }
 
-/// `mazeswarm run`.
-pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+/// A generated maze, its starts (row, column) and the method to run.
+pub(crate) type Setup = (Maze, Vec<(usize, usize)>, MethodSpec);
+
+/// The maze, the starts and the method of `run`'s arguments, checked.
+pub(crate) fn setup(a: &RunArgs) -> anyhow::Result<Setup> {
     let o = &a.maze;
     let (maze, starts) = Maze::generate(o.size.into(), o.obstacle_prob, a.agents.into(), o.seed)?;
     let side = maze.rows.max(maze.cols);
@@ -52,7 +55,13 @@ pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
             );
         }
     }
+    Ok((maze, starts, spec))
+}
 
+/// `mazeswarm run`.
+pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+    let (maze, starts, spec) = setup(&a)?;
+    let o = &a.maze;
     if let Some(comm) = a.comm.comm(a.faults.loss_prob) {
         return run_decentralized(&a, &maze, &starts, &spec, comm);
     }
@@ -143,8 +152,8 @@ fn run_decentralized(
     spec: &MethodSpec,
     comm: mazeswarm_sim::decentral::Comm,
 ) -> anyhow::Result<ExitCode> {
-    if a.render || a.gif.gif.is_some() || a.faults.fail.is_some() {
-        anyhow::bail!("--render, --gif and --fail do not work with a decentralized run yet");
+    if a.render || a.gif.gif.is_some() {
+        anyhow::bail!("--render and --gif do not work with a decentralized run yet");
     }
     let mut r = mazeswarm_sim::decentral::simulate_decentralized(
         maze,
