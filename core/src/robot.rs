@@ -243,16 +243,54 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
         config: Config,
         robot: RobotConfig,
     ) -> Result<Self, SetupError> {
+        let mut r = Self::idle(method);
+        r.reset(dims, starts, me, config, robot)?;
+        Ok(r)
+    }
+
+    /// A planner with no exploration yet: [`reset`](Self::reset) it before it starts.
+    /// `const`, so that a firmware can build it in place (as [`Explorer::idle`]) instead of
+    /// moving a `Result` of it around.
+    pub const fn idle(method: M) -> Self {
+        Robot {
+            me: 0,
+            replica: Explorer::idle(method),
+            roster: Vec::new(),
+            expiry: DEFAULT_EXPIRY,
+            replan: false,
+            round: 0,
+            phase: Phase::New,
+            stats: RobotStats {
+                reports_sent: 0,
+                cells_sent: 0,
+                reports_heard: 0,
+                turns_unheard: 0,
+                lapses: 0,
+                bumps: 0,
+            },
+        }
+    }
+
+    /// Makes this the planner of robot `me` of a team starting at `starts` on a maze of
+    /// `dims`, in place, keeping its method; as [`new`](Self::new).
+    pub fn reset(
+        &mut self,
+        dims: Dims,
+        starts: &[Cell],
+        me: AgentId,
+        config: Config,
+        robot: RobotConfig,
+    ) -> Result<(), SetupError> {
         if config.view_range > MAX_VIEW_RANGE {
             return Err(SetupError::ViewRange {
                 range: config.view_range,
                 max: usize::from(MAX_VIEW_RANGE),
             });
         }
-        let replan = method.replans_every_turn();
-        let mut replica = Explorer::blind(dims, starts, method, config)?;
+        self.replan = self.replica.method().replans_every_turn();
+        self.replica.reset_blind(dims, starts, config)?;
         if robot.zones {
-            replica.set_zone(me);
+            self.replica.set_zone(me);
         }
         if me >= starts.len() {
             return Err(SetupError::NoSuchRobot {
@@ -260,26 +298,22 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
                 agents: starts.len(),
             });
         }
-        let mut roster = Vec::new();
+        self.roster.clear();
         for &c in starts {
             // Capacity was checked by the explorer.
-            let _ = roster.push(Mate {
+            let _ = self.roster.push(Mate {
                 heard: 0,
                 pos: c,
                 goal: c,
                 standing: Standing::Heard,
             });
         }
-        Ok(Robot {
-            me,
-            replica,
-            roster,
-            expiry: robot.expiry.max(1),
-            replan,
-            round: 0,
-            phase: Phase::New,
-            stats: RobotStats::default(),
-        })
+        self.me = me;
+        self.expiry = robot.expiry.max(1);
+        self.round = 0;
+        self.phase = Phase::New;
+        self.stats = RobotStats::default();
+        Ok(())
     }
 
     /// The robot's first view: it senses from its start and returns the report of round 0

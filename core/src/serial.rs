@@ -96,7 +96,8 @@ pub struct Setup<'a> {
 /// What a robot's planner says or asks.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum FromRobot<'a> {
-    /// Set up, with this capacity.
+    /// At boot (the port is ready: nothing sent before it is heard) and after a setup: set
+    /// up, with this capacity.
     Ready {
         /// Cells the firmware holds at most.
         cells: u32,

@@ -185,6 +185,13 @@ const UART_CTL: usize = UART0 + 0x30;
 const FR_RXFE: u32 = 1 << 4;
 const FR_TXFF: u32 = 1 << 5;
 const FR_BUSY: u32 = 1 << 3;
+const UART_IM: usize = UART0 + 0x38;
+/// Receive and receive-timeout interrupts.
+const IM_RX: u32 = (1 << 4) | (1 << 6);
+/// UART0's interrupt number on the LM3S6965.
+const UART0_IRQ: i16 = 5;
+/// NVIC interrupt set-enable register 0.
+const NVIC_ISER0: usize = 0xE000_E100;
 /// System control: run-mode clock gating of UART0 (RCGC1 bit 0) and GPIO port A (RCGC2 bit 0).
 const RCGC1: usize = 0x400F_E104;
 const RCGC2: usize = 0x400F_E108;
@@ -218,6 +225,9 @@ impl Uart0 {
         write_reg(UART_LCRH, (0b11 << 5) | (1 << 4));
         // UARTEN, TXE, RXE.
         write_reg(UART_CTL, 1 | (1 << 8) | (1 << 9));
+        // Its interrupt only wakes the core from `wfi` while a read waits (see `read`).
+        write_reg(UART_IM, 0);
+        write_reg(NVIC_ISER0, 1 << UART0_IRQ);
         Some(Uart0 { _private: () })
     }
 }
@@ -227,12 +237,25 @@ impl embedded_io::ErrorType for Uart0 {
 }
 
 impl embedded_io::Read for Uart0 {
-    /// Blocks until at least one byte has arrived, then takes what the FIFO holds.
+    /// Blocks until at least one byte has arrived, then takes what the FIFO holds. While
+    /// nothing has arrived the core sleeps (`wfi`) until the UART's receive interrupt, so an
+    /// emulated robot waiting for its body costs its host no CPU.
     fn read(&mut self, buf: &mut [u8]) -> Result<usize, Self::Error> {
         if buf.is_empty() {
             return Ok(0);
         }
-        while read_reg(UART_FR) & FR_RXFE != 0 {}
+        while read_reg(UART_FR) & FR_RXFE != 0 {
+            // Interrupts off between the check and `wfi`, so a byte that arrives in between
+            // still wakes the core (a pending interrupt ends `wfi` even while masked).
+            cortex_m::interrupt::disable();
+            write_reg(UART_IM, IM_RX);
+            if read_reg(UART_FR) & FR_RXFE != 0 {
+                cortex_m::asm::wfi();
+            }
+            // SAFETY: re-enables the interrupts disabled above; no critical section of this
+            // program spans this point.
+            unsafe { cortex_m::interrupt::enable() };
+        }
         let mut n = 0;
         for b in buf.iter_mut() {
             if read_reg(UART_FR) & FR_RXFE != 0 {
@@ -290,6 +313,15 @@ impl crate::node::Meter for BoardMeter {
 
     fn stack_used(&mut self) -> u32 {
         stack_usage().0 as u32
+    }
+}
+
+/// Every interrupt without a handler of its own. UART0's masks its receive interrupt again
+/// (`Uart0::read` unmasks it before it sleeps); any other has nothing to do.
+#[exception]
+unsafe fn DefaultHandler(irqn: i16) {
+    if irqn == UART0_IRQ {
+        write_reg(UART_IM, 0);
     }
 }
 

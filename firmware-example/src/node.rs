@@ -63,14 +63,18 @@ enum Next {
     Wait,
 }
 
-/// The serial port with its decoder and its send buffer.
-struct Port<'p, P> {
+/// The serial port with its decoder and its send buffer, and the meter that times the
+/// waits on it.
+struct Port<'p, P, T> {
     io: &'p mut P,
+    meter: &'p mut T,
     rx: Decoder<RX>,
     tx: [u8; TX],
+    /// Ticks spent waiting for the other end (left out of a turn's figure).
+    waited: u64,
 }
 
-impl<P: Read + Write> Port<'_, P> {
+impl<P: Read + Write, T: Meter> Port<'_, P, T> {
     fn send(&mut self, msg: &FromRobot<'_>) -> Result<(), PortError> {
         let n = serial::encode(msg, &mut self.tx).map_err(|_| PortError::Protocol)?;
         let bytes = self.tx.get(..n).ok_or(PortError::Protocol)?;
@@ -83,7 +87,10 @@ impl<P: Read + Write> Port<'_, P> {
     fn wait(&mut self) -> Result<(), PortError> {
         let mut byte = [0u8; 1];
         loop {
-            let n = self.io.read(&mut byte).map_err(|_| PortError::Io)?;
+            let t0 = self.meter.ticks();
+            let n = self.io.read(&mut byte);
+            self.waited += self.meter.ticks().saturating_sub(t0);
+            let n = n.map_err(|_| PortError::Io)?;
             if n == 0 {
                 return Err(PortError::Io);
             }
@@ -112,15 +119,15 @@ impl<P: Read + Write> Port<'_, P> {
 
 /// The robot's body seen through the port: every reading and every move is asked of the
 /// other end.
-struct Body<'a, 'p, P> {
-    port: &'a mut Port<'p, P>,
+struct Body<'a, 'p, P, T> {
+    port: &'a mut Port<'p, P, T>,
 }
 
 fn ray(dir: Dir) -> u8 {
     Dir::RAYS.iter().position(|&d| d == dir).unwrap_or(0) as u8
 }
 
-impl<P: Read + Write> World for Body<'_, '_, P> {
+impl<P: Read + Write, T: Meter> World for Body<'_, '_, P, T> {
     type Error = PortError;
 
     fn look(&mut self, _: AgentId, from: Cell, dir: Dir, range: u8) -> Result<u8, PortError> {
@@ -160,12 +167,22 @@ pub trait Meter {
 }
 
 /// Serves setups and runs until the port fails.
-pub fn serve<P: Read + Write>(io: &mut P, meter: &mut impl Meter) -> PortError {
+pub fn serve<P: Read + Write, T: Meter>(io: &mut P, meter: &mut T) -> PortError {
     let mut port = Port {
         io,
+        meter,
         rx: Decoder::new(),
         tx: [0; TX],
+        waited: 0,
     };
+    // Announce the port: a host may only talk once the UART is set up (bytes that arrive
+    // before are lost), so it waits for this.
+    if let Err(e) = port.send(&FromRobot::Ready {
+        cells: CELLS as u32,
+        agents: AGENTS as u8,
+    }) {
+        return e;
+    }
     let mut have = false;
     loop {
         if !have {
@@ -186,8 +203,8 @@ pub fn serve<P: Read + Write>(io: &mut P, meter: &mut impl Meter) -> PortError {
         let result = match outcome {
             Err(why) => port.send(&FromRobot::Failed(why)).map(|()| Next::Wait),
             Ok(plan) => match plan.method {
-                Which::CuNew => session(&mut port, meter, &plan, CuNew::new(plan.lambda)),
-                Which::Nf => session(&mut port, meter, &plan, Nf),
+                Which::CuNew => session(&mut port, &plan, CuNew::new(plan.lambda)),
+                Which::Nf => session(&mut port, &plan, Nf),
             },
         };
         match result {
@@ -263,25 +280,21 @@ impl Plan {
 /// [`serve`]) or a port failure.
 // Not inlined: each method's session has its own frame, and only one is live at a time.
 #[inline(never)]
-fn session<P: Read + Write, M: Method<CELLS, AGENTS>>(
-    port: &mut Port<'_, P>,
-    meter: &mut impl Meter,
+fn session<P: Read + Write, T: Meter, M: Method<CELLS, AGENTS>>(
+    port: &mut Port<'_, P, T>,
     plan: &Plan,
     method: M,
 ) -> Result<Next, PortError> {
     let refuse =
-        |port: &mut Port<'_, P>, why| port.send(&FromRobot::Failed(why)).map(|()| Next::Wait);
-    let mut robot: Robot<CELLS, AGENTS, M> = match Robot::new(
-        plan.dims,
-        &plan.starts,
-        plan.me,
-        method,
-        plan.config,
-        plan.robot,
-    ) {
-        Ok(r) => r,
-        Err(_) => return refuse(port, "the planner refused the setup"),
-    };
+        |port: &mut Port<'_, P, T>, why| port.send(&FromRobot::Failed(why)).map(|()| Next::Wait);
+    // Built in place: no `Result` of a whole planner on the stack.
+    let mut robot: Robot<CELLS, AGENTS, M> = Robot::idle(method);
+    if robot
+        .reset(plan.dims, &plan.starts, plan.me, plan.config, plan.robot)
+        .is_err()
+    {
+        return refuse(port, "the planner refused the setup");
+    }
     let Some(mut link) =
         Link::<AGENTS, WORDS>::new(plan.me, plan.starts.len(), plan.mtu, plan.dims)
     else {
@@ -315,7 +328,8 @@ fn session<P: Read + Write, M: Method<CELLS, AGENTS>>(
             }
             ToRobot::Start | ToRobot::Act => {
                 let start = matches!(msg, ToRobot::Start);
-                let t0 = meter.ticks();
+                let t0 = port.meter.ticks();
+                port.waited = 0;
                 let mut body = Body { port };
                 let report = if start {
                     robot.start(&mut body).map(Some)
@@ -336,7 +350,13 @@ fn session<P: Read + Write, M: Method<CELLS, AGENTS>>(
                         return refuse(port, "a frame could not be encoded");
                     }
                 }
-                let ticks = meter.ticks().saturating_sub(t0);
+                // The turn's own work: its time less the waits for the other end's answers
+                // (the frames' sending is in it).
+                let ticks = port
+                    .meter
+                    .ticks()
+                    .saturating_sub(t0)
+                    .saturating_sub(port.waited);
                 let n = serial::pack_map(robot.map(), &mut map).unwrap_or(0);
                 let l = link.stats();
                 port.send(&FromRobot::Acted {
@@ -378,11 +398,11 @@ fn session<P: Read + Write, M: Method<CELLS, AGENTS>>(
                     cells_sent: l.cells_sent,
                     digests_sent: l.digests_sent,
                     serial_dropped: port.rx.dropped(),
-                    stack_used: meter.stack_used(),
+                    stack_used: port.meter.stack_used(),
                     planner_bytes: core::mem::size_of::<Robot<CELLS, AGENTS, M>>() as u32,
                     link_bytes: core::mem::size_of::<Link<AGENTS, WORDS>>() as u32,
                     inbox_bytes: core::mem::size_of::<Inbox>() as u32,
-                    calibration: meter.calibration(),
+                    calibration: port.meter.calibration(),
                 };
                 port.send(&FromRobot::Summary(summary))?;
             }

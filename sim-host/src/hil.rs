@@ -412,6 +412,14 @@ impl QemuNode {
     }
 
     fn setup(&mut self, setup: &Setup<'_>) -> Result<(), HilError> {
+        // The firmware announces its port once it is set up; bytes before would be lost.
+        match self.recv()? {
+            FromRobot::Ready { .. } => {}
+            other => {
+                let other = format!("{other:?}");
+                return Err(self.fail(format!("booted with {other}")));
+            }
+        }
         self.send(&ToRobot::Setup(setup.clone()))?;
         match self.recv()? {
             FromRobot::Ready { .. } => Ok(()),

@@ -21,11 +21,16 @@ use crate::util::{Failures, ensure_component, output};
 
 const BUDGET: &str = "firmware-example/mem-budget.txt";
 
-/// The hard targets: static RAM plus measured stack, bytes.
-const TARGETS: [(&str, u64); 2] = [
+/// The hard targets: static RAM plus measured stack, and the robot planner's `size_of`, bytes.
+const TARGETS: [(&str, u64); 3] = [
     ("cu_new.ram_total", 4096),
     ("cu_new_64.ram_total", 32 * 1024),
+    ("robot.planner", 2048),
 ];
+
+/// Targets not met yet: reported, checked against the budget like every figure, but not
+/// failing on their own (issue 11: the robot binary's RAM).
+const GOALS: [(&str, u64); 1] = [("robot.ram_total", 4096)];
 
 fn llvm_objdump() -> Result<PathBuf, String> {
     ensure_component("llvm-tools")?;
@@ -198,6 +203,25 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
             figures.insert(format!("{bin}.panic_sites"), p as u64);
         }
     }
+    match measure_robot(&dir, objdump.as_ref().ok()) {
+        Ok(fig) => {
+            let g = |k: &str| fig.get(k).copied().unwrap_or(0);
+            println!(
+                "| robot (225 cells, 10 robots; its own planner, link and inbox, served over UART0) | {} | {} | {} | **{}** | {} (+ link {}, inbox {}) | {} | none |",
+                g("robot.flash"),
+                g("robot.static_ram"),
+                g("robot.stack"),
+                g("robot.ram_total"),
+                g("robot.planner"),
+                g("robot.link"),
+                g("robot.inbox"),
+                fig.get("robot.panic_sites")
+                    .map_or("?".to_owned(), u64::to_string),
+            );
+            figures.extend(fig);
+        }
+        Err(e) => failures.push(format!("robot: {e}")),
+    }
     if !size_lines.is_empty() {
         println!(
             "\nPlanner size (`size_of::<Explorer<CELLS, AGENTS, M>>()` on thumbv7m, bytes):\n"
@@ -239,6 +263,12 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
             None => failures.push(format!("{k} was not measured")),
         }
     }
+    for (k, goal) in GOALS {
+        if let Some(&v) = figures.get(k) {
+            let met = if v <= goal { "met" } else { "NOT met yet" };
+            println!("\ntarget {k} <= {goal} bytes: {v} bytes, {met}");
+        }
+    }
     let budget_path = crate::util::root().join(BUDGET);
     if save {
         let mut text = String::from(
@@ -246,7 +276,9 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
              # Rewritten from the measured figures by `cargo xtask mem --save`; bytes.\n\
              # Checked with a little slack for flash (0.5%, at least 128 B), stack and RAM (64 B)\n\
              # and panic sites (2): code placement varies slightly with the checkout's path.\n\
-             # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new_64.ram_total <= 32768.\n",
+             # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new_64.ram_total <= 32768,\n\
+             # robot.planner <= 2048. Target not met yet (reported, not failing): robot.ram_total <= 4096.\n\
+             # robot.stack is the deepest stack of ten robots in one hardware-in-the-loop run.\n",
         );
         for (k, v) in &figures {
             text.push_str(&format!("{k} = {v}\n"));
@@ -284,4 +316,59 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
     } else {
         Err(failures)
     }
+}
+
+/// The robot binary's figures: flash, static RAM and panic sites from its ELF, and the
+/// deepest stack and the `size_of` of its parts from a hardware-in-the-loop run of ten robots
+/// (a full roster and inbox) through `mazeswarm hil`.
+fn measure_robot(dir: &Path, objdump: Option<&PathBuf>) -> Result<BTreeMap<String, u64>, String> {
+    let path = dir.join(crate::qemu::ROBOT);
+    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let sections = elf::sections(&bytes)?;
+    let alloc = |s: &&elf::Section| s.flags & elf::SHF_ALLOC != 0;
+    let flash: u64 = sections
+        .iter()
+        .filter(alloc)
+        .filter(|s| s.kind != elf::SHT_NOBITS)
+        .map(|s| u64::from(s.size))
+        .sum();
+    let ram: u64 = sections
+        .iter()
+        .filter(alloc)
+        .filter(|s| s.flags & elf::SHF_WRITE != 0)
+        .map(|s| u64::from(s.size))
+        .sum();
+    let host = crate::qemu::host_binary()?;
+    let out = output(
+        Command::new(host)
+            .args(["hil", "--json", "--method", "cu_new", "--agents", "10"])
+            .args(["--obstacle-prob", "0.15", "--comm-range", "4", "--firmware"])
+            .arg(&path),
+    )?;
+    let v: serde_json::Value =
+        serde_json::from_str(out.trim()).map_err(|e| format!("hil printed no JSON: {e}"))?;
+    let robots = v["hil"].as_array().cloned().unwrap_or_default();
+    let max = |k: &str| {
+        robots
+            .iter()
+            .filter_map(|r| r[k].as_u64())
+            .max()
+            .unwrap_or(0)
+    };
+    let stack = max("stack_used");
+    let mut fig = BTreeMap::new();
+    fig.insert("robot.flash".to_owned(), flash);
+    fig.insert("robot.static_ram".to_owned(), ram);
+    fig.insert("robot.stack".to_owned(), stack);
+    fig.insert("robot.ram_total".to_owned(), ram + stack);
+    fig.insert("robot.planner".to_owned(), max("planner_bytes"));
+    fig.insert("robot.link".to_owned(), max("link_bytes"));
+    fig.insert("robot.inbox".to_owned(), max("inbox_bytes"));
+    if let Some(o) = objdump {
+        fig.insert(
+            "robot.panic_sites".to_owned(),
+            panic_sites(o, &path)? as u64,
+        );
+    }
+    Ok(fig)
 }

@@ -14,6 +14,8 @@ use crate::util::{Failures, cargo, ensure_program, ensure_target, output, root};
 
 /// The firmware's binaries.
 pub const BINARIES: [&str; 4] = ["cu_new", "nf", "hedac", "cu_new_64"];
+/// The robot binary: served over its UART, run by `xtask hil` (and measured by `xtask mem`).
+pub const ROBOT: &str = "robot";
 const TARGET: &str = "thumbv7m-none-eabi";
 const TIME_LIMIT: Duration = Duration::from_secs(300);
 
@@ -114,7 +116,7 @@ pub fn run_elf(elf: &Path) -> Result<String, String> {
 }
 
 /// Builds the host simulator once.
-fn host_binary() -> Result<PathBuf, String> {
+pub fn host_binary() -> Result<PathBuf, String> {
     output(cargo().current_dir(root()).args([
         "build",
         "--release",

@@ -338,8 +338,8 @@ pub(crate) struct HilArgs {
     #[arg(long, value_name = "PROGRAM")]
     pub(crate) qemu: Option<PathBuf>,
     /// Kill robot K's emulator at the start of round R: the run finds it gone and treats it
-    /// as failed, as --fail K:R does.
-    #[arg(long, value_name = "K:R", allow_negative_numbers = true, value_parser = parse::fail)]
+    /// as failed, as --fail K@R does.
+    #[arg(long, value_name = "K@R", allow_negative_numbers = true, value_parser = parse::fail)]
     pub(crate) kill: Option<(usize, u32)>,
     /// Inject a burst of random bytes on robot K's serial line before each of its turns; its
     /// firmware drops and counts them, and decides as without them.

@@ -1,0 +1,279 @@
+//! `cargo xtask hil`: hardware in the loop. Builds the `robot` firmware and the host
+//! simulator, runs `mazeswarm hil` (every robot on its own QEMU lm3s6965evb, over its UART)
+//! and checks that each run equals `mazeswarm run --comm-range ...` with the same flags in
+//! every field but the timings: rounds, cost, stop reason, trace checksum, communication.
+//!
+//! Without case flags it runs the CI suite: cu_new and nf with 3 and 4 robots on two 15x15
+//! mazes of each density, runs with limited range (one with loss, one line-of-sight), and
+//! the two faults through the real path — one robot's emulator killed mid-run (compared
+//! with `run --fail`), and garbage on one robot's serial line (compared with the run
+//! without it; the firmware must have dropped every burst). With `--robots`, `--method`,
+//! `--size`, `--obstacle-prob`, `--seed`, `--comm-range`, `--loss-prob`, `--mtu`: that one
+//! case. `--bench` prints each robot's figures as a Markdown table.
+
+use std::path::Path;
+use std::process::Command;
+
+use serde_json::Value;
+
+use crate::qemu::{build_firmware, host_binary};
+use crate::util::{Failures, ensure_program, output};
+
+/// One run to compare.
+#[derive(Clone, Debug)]
+struct Case {
+    name: String,
+    /// Flags for both `run` and `hil`.
+    flags: Vec<String>,
+    /// Flags for `hil` only.
+    hil: Vec<String>,
+    /// Flags for `run` only.
+    run: Vec<String>,
+    check: Check,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Check {
+    Plain,
+    /// Robot 1 killed: it must be reported failed and killed, the others explore.
+    Killed,
+    /// Garbage on robot 0's line: every burst dropped.
+    Garbage,
+}
+
+fn flags(s: &str) -> Vec<String> {
+    s.split_whitespace().map(str::to_owned).collect()
+}
+
+fn suite() -> Vec<Case> {
+    let plain = |name: &str, f: &str| Case {
+        name: name.to_owned(),
+        flags: flags(f),
+        hil: Vec::new(),
+        run: Vec::new(),
+        check: Check::Plain,
+    };
+    let mut cases = vec![
+        plain(
+            "cu_new p0.85 seed1 3 robots",
+            "--method cu_new --obstacle-prob 0.85 --seed 1 --agents 3 --decentralized",
+        ),
+        plain(
+            "cu_new p0.85 seed2 4 robots",
+            "--method cu_new --obstacle-prob 0.85 --seed 2 --agents 4 --decentralized",
+        ),
+        plain(
+            "nf p0.15 seed1 3 robots",
+            "--method nf --obstacle-prob 0.15 --seed 1 --agents 3 --decentralized",
+        ),
+        plain(
+            "cu_new p0.15 seed2 4 robots",
+            "--method cu_new --obstacle-prob 0.15 --seed 2 --agents 4 --decentralized",
+        ),
+        plain(
+            "cu_new p0.85 seed3 4 robots range 3 loss 0.1",
+            "--method cu_new --obstacle-prob 0.85 --seed 3 --agents 4 --comm-range 3 --loss-prob 0.1",
+        ),
+        plain(
+            "nf p0.15 seed3 3 robots range 4 los mtu 27",
+            "--method nf --obstacle-prob 0.15 --seed 3 --agents 3 --comm-range 4 --comm-model los --mtu 27",
+        ),
+    ];
+    cases.push(Case {
+        name: "kill robot 1 at round 8 (range 4)".to_owned(),
+        flags: flags("--method cu_new --obstacle-prob 0.85 --seed 1 --agents 3 --comm-range 4"),
+        hil: flags("--kill 1@8"),
+        run: flags("--fail 1@8"),
+        check: Check::Killed,
+    });
+    cases.push(Case {
+        name: "garbage on robot 0's line (range 3)".to_owned(),
+        flags: flags("--method cu_new --obstacle-prob 0.15 --seed 1 --agents 3 --comm-range 3"),
+        hil: flags("--garbage 0"),
+        run: Vec::new(),
+        check: Check::Garbage,
+    });
+    cases
+}
+
+/// The case the command line names, if it names one.
+fn custom(args: &[String]) -> Result<Option<Case>, String> {
+    let known = [
+        ("--robots", "--agents"),
+        ("--method", "--method"),
+        ("--size", "--size"),
+        ("--obstacle-prob", "--obstacle-prob"),
+        ("--seed", "--seed"),
+        ("--comm-range", "--comm-range"),
+        ("--comm-model", "--comm-model"),
+        ("--loss-prob", "--loss-prob"),
+        ("--mtu", "--mtu"),
+    ];
+    let mut f = vec!["--decentralized".to_owned()];
+    let mut any = false;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if a == "--bench" || a == "--here" {
+            continue;
+        }
+        let Some(&(_, to)) = known.iter().find(|(k, _)| k == a) else {
+            return Err(format!(
+                "unknown flag {a:?} (hil takes --robots, --method, --size, --obstacle-prob, --seed, --comm-range, --comm-model, --loss-prob, --mtu, --bench)"
+            ));
+        };
+        let v = it.next().ok_or_else(|| format!("{a} needs a value"))?;
+        f.push(to.to_owned());
+        f.push(v.clone());
+        any = true;
+    }
+    Ok(any.then(|| Case {
+        name: f[1..].join(" "),
+        flags: f,
+        hil: Vec::new(),
+        run: Vec::new(),
+        check: Check::Plain,
+    }))
+}
+
+fn json(host: &Path, cmd: &str, args: &[String]) -> Result<Value, String> {
+    let out = output(Command::new(host).arg(cmd).arg("--json").args(args))?;
+    serde_json::from_str(out.trim()).map_err(|e| format!("{cmd} printed no JSON line: {e}"))
+}
+
+/// Fields of `run`'s line that differ in `hil`'s (timings are not compared).
+fn differences(run: &Value, hil: &Value) -> Vec<String> {
+    let (Some(r), Some(h)) = (run.as_object(), hil.as_object()) else {
+        return vec!["not JSON objects".to_owned()];
+    };
+    r.iter()
+        .filter(|(k, _)| !matches!(k.as_str(), "planning_s" | "exploration_time_s"))
+        .filter(|(k, v)| h.get(k.as_str()) != Some(v))
+        .map(|(k, v)| {
+            format!(
+                "{k}: run {v}, hil {}",
+                h.get(k.as_str()).unwrap_or(&Value::Null)
+            )
+        })
+        .collect()
+}
+
+pub fn run(args: &[String]) -> Result<(), Failures> {
+    let bench = args.iter().any(|a| a == "--bench");
+    let cases = match custom(args) {
+        Ok(Some(c)) => vec![c],
+        Ok(None) => suite(),
+        Err(e) => return Err(vec![e]),
+    };
+    if let Err(e) = ensure_program("qemu-system-arm", "qemu-system-arm") {
+        return Err(vec![e]);
+    }
+    let dir = match build_firmware() {
+        Ok(d) => d,
+        Err(e) => return Err(vec![format!("firmware build: {e}")]),
+    };
+    let host = match host_binary() {
+        Ok(h) => h,
+        Err(e) => return Err(vec![format!("host build: {e}")]),
+    };
+    let elf = dir.join("robot");
+    let mut failures = Failures::new();
+    let mut rows = Vec::new();
+    for case in &cases {
+        eprintln!("==> hil {}", case.name);
+        let started = std::time::Instant::now();
+        let mut hil_args = case.flags.clone();
+        hil_args.extend(case.hil.iter().cloned());
+        hil_args.push("--firmware".to_owned());
+        hil_args.push(elf.display().to_string());
+        let mut run_args = case.flags.clone();
+        run_args.extend(case.run.iter().cloned());
+        let (h, r) = match (json(&host, "hil", &hil_args), json(&host, "run", &run_args)) {
+            (Ok(h), Ok(r)) => (h, r),
+            (Err(e), _) | (_, Err(e)) => {
+                failures.push(format!("{}: {e}", case.name));
+                continue;
+            }
+        };
+        let diff = differences(&r, &h);
+        if !diff.is_empty() {
+            failures.push(format!(
+                "{}: differs from run: {}",
+                case.name,
+                diff.join("; ")
+            ));
+        }
+        let robots = h["hil"].as_array().cloned().unwrap_or_default();
+        match case.check {
+            Check::Plain => {}
+            Check::Killed => {
+                if h["robot_stops"][1] != "failed"
+                    || robots.get(1).is_none_or(|x| x["killed"] != true)
+                {
+                    failures.push(format!(
+                        "{}: robot 1 is not reported killed and failed",
+                        case.name
+                    ));
+                }
+                if h["stopped"] != "explored" {
+                    failures.push(format!(
+                        "{}: the others did not complete the maze ({})",
+                        case.name, h["stopped"]
+                    ));
+                }
+            }
+            Check::Garbage => {
+                let g = robots.first().cloned().unwrap_or_default();
+                let (sent, dropped) = (g["garbage_sent"].as_u64(), g["serial_dropped"].as_u64());
+                if sent.is_none_or(|s| s == 0) || sent != dropped {
+                    failures.push(format!(
+                        "{}: {sent:?} garbage bursts sent, {dropped:?} dropped by the firmware",
+                        case.name
+                    ));
+                }
+            }
+        }
+        eprintln!(
+            "    rounds {} cost {} stopped {} checksum {} frames {}: {} ({:.1} s)",
+            h["rounds"],
+            h["cost"],
+            h["stopped"],
+            h["trace_checksum"],
+            h["comm_frames"],
+            if diff.is_empty() {
+                "equal to run"
+            } else {
+                "DIFFERENT"
+            },
+            started.elapsed().as_secs_f64()
+        );
+        rows.push((case.name.clone(), robots));
+    }
+    if bench {
+        println!(
+            "| case | robot | turns | instructions / turn | max | radio bytes / round | stack | planner | link | inbox |"
+        );
+        println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+        for (name, robots) in &rows {
+            for x in robots {
+                println!(
+                    "| {name} | {} | {} | {:.0} | {} | {:.1} | {} | {} | {} | {} |",
+                    x["robot"],
+                    x["turns"],
+                    x["instructions_per_turn"].as_f64().unwrap_or(f64::NAN),
+                    x["instructions_max"],
+                    x["bytes_per_round"].as_f64().unwrap_or(f64::NAN),
+                    x["stack_used"],
+                    x["planner_bytes"],
+                    x["link_bytes"],
+                    x["inbox_bytes"]
+                );
+            }
+        }
+    }
+    eprintln!("xtask hil: {} runs compared with the host", rows.len());
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(failures)
+    }
+}
