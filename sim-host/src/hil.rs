@@ -63,10 +63,11 @@ pub struct HilRobot {
     /// SysTick ticks of all its turns (QEMU runs with `-icount shift=0`, so they count
     /// instructions exactly; the firmware's calibration converts them).
     pub ticks: u64,
-    /// Instructions per turn, on average.
-    pub instructions_per_turn: f64,
-    /// Largest turn, instructions.
-    pub instructions_max: u64,
+    /// Instructions per turn, on average (`None`: unknown, its process was killed before it
+    /// reported its calibration).
+    pub instructions_per_turn: Option<f64>,
+    /// Largest turn, instructions (`None` as above).
+    pub instructions_max: Option<u64>,
     /// Radio bytes it sent per round, on average.
     pub bytes_per_round: f64,
     /// Serial messages its firmware dropped as damaged.
@@ -232,19 +233,16 @@ impl InTier for HilJob<'_> {
             .map(|(i, node)| {
                 let s = node.figures.unwrap_or_default();
                 // Ticks to instructions, from the firmware's own calibration.
-                let per_tick = if s.calibration > 0 {
-                    4.0e6 / f64::from(s.calibration)
-                } else {
-                    1.0
-                };
+                let per_tick = (s.calibration > 0).then(|| 4.0e6 / f64::from(s.calibration));
                 HilRobot {
                     robot: i,
                     killed: node.killed,
                     turns: node.turns,
                     ticks: node.ticks,
-                    instructions_per_turn: node.ticks as f64 * per_tick
-                        / f64::from(node.turns.max(1)),
-                    instructions_max: (f64::from(node.ticks_max) * per_tick).round() as u64,
+                    instructions_per_turn: per_tick
+                        .map(|k| node.ticks as f64 * k / f64::from(node.turns.max(1))),
+                    instructions_max: per_tick
+                        .map(|k| (f64::from(node.ticks_max) * k).round() as u64),
                     bytes_per_round: f64::from(node.sent.bytes_sent) / f64::from(rounds),
                     serial_dropped: s.serial_dropped,
                     garbage_sent: node.garbage_sent,

@@ -80,11 +80,12 @@ pub(crate) fn hil(a: &HilArgs) -> anyhow::Result<ExitCode> {
     );
     for h in &out.hil {
         println!(
-            "{:>5}  {:>5}  {:>17.0} ({:>7})  {:>17.1}  {:>5}  {:>7}  {:>4}  {:>5}  {:>6}{}",
+            "{:>5}  {:>5}  {:>17} ({:>7})  {:>17.1}  {:>5}  {:>7}  {:>4}  {:>5}  {:>6}{}",
             h.robot,
             h.turns,
-            h.instructions_per_turn,
-            h.instructions_max,
+            h.instructions_per_turn
+                .map_or("-".to_owned(), |v| format!("{v:.0}")),
+            h.instructions_max.map_or("-".to_owned(), |v| v.to_string()),
             h.bytes_per_round,
             h.stack_used,
             h.planner_bytes,
