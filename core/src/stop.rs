@@ -60,3 +60,27 @@ impl fmt::Display for StopReason {
         f.write_str(self.name())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::StopReason;
+
+    #[test]
+    fn codes_round_trip_and_cover_every_reason() {
+        for (i, r) in StopReason::ALL.into_iter().enumerate() {
+            assert_eq!(usize::from(r.code()), i);
+            assert_eq!(StopReason::from_code(r.code()), Some(r));
+        }
+        assert_eq!(StopReason::from_code(6), None);
+        // A new reason must be added to ALL: this match stops compiling until it is handled.
+        let listed = |r: StopReason| match r {
+            StopReason::Explored
+            | StopReason::Stuck
+            | StopReason::Stalled
+            | StopReason::RoundLimit
+            | StopReason::NoProgress
+            | StopReason::Unreachable => StopReason::ALL.contains(&r),
+        };
+        assert!(StopReason::ALL.into_iter().all(listed));
+    }
+}

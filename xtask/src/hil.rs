@@ -16,8 +16,8 @@ use std::process::Command;
 
 use serde_json::Value;
 
-use crate::qemu::{build_firmware, host_binary};
-use crate::util::{Failures, ensure_program, output};
+use crate::qemu::{ROBOT, prepare};
+use crate::util::{Failures, output};
 
 /// One run to compare.
 #[derive(Clone, Debug)]
@@ -164,18 +164,8 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
         Ok(None) => suite(),
         Err(e) => return Err(vec![e]),
     };
-    if let Err(e) = ensure_program("qemu-system-arm", "qemu-system-arm") {
-        return Err(vec![e]);
-    }
-    let dir = match build_firmware() {
-        Ok(d) => d,
-        Err(e) => return Err(vec![format!("firmware build: {e}")]),
-    };
-    let host = match host_binary() {
-        Ok(h) => h,
-        Err(e) => return Err(vec![format!("host build: {e}")]),
-    };
-    let elf = dir.join("robot");
+    let (dir, host) = prepare()?;
+    let elf = dir.join(ROBOT);
     let mut failures = Failures::new();
     let mut rows = Vec::new();
     for case in &cases {

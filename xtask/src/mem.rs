@@ -134,19 +134,8 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
                 continue;
             }
         };
+        let (flash, ram) = flash_and_ram(&sections);
         let alloc = |s: &&elf::Section| s.flags & elf::SHF_ALLOC != 0;
-        let flash: u64 = sections
-            .iter()
-            .filter(alloc)
-            .filter(|s| s.kind != elf::SHT_NOBITS)
-            .map(|s| u64::from(s.size))
-            .sum();
-        let ram: u64 = sections
-            .iter()
-            .filter(alloc)
-            .filter(|s| s.flags & elf::SHF_WRITE != 0)
-            .map(|s| u64::from(s.size))
-            .sum();
         let section_list: Vec<String> = sections
             .iter()
             .filter(alloc)
@@ -324,20 +313,7 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
 fn measure_robot(dir: &Path, objdump: Option<&PathBuf>) -> Result<BTreeMap<String, u64>, String> {
     let path = dir.join(crate::qemu::ROBOT);
     let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let sections = elf::sections(&bytes)?;
-    let alloc = |s: &&elf::Section| s.flags & elf::SHF_ALLOC != 0;
-    let flash: u64 = sections
-        .iter()
-        .filter(alloc)
-        .filter(|s| s.kind != elf::SHT_NOBITS)
-        .map(|s| u64::from(s.size))
-        .sum();
-    let ram: u64 = sections
-        .iter()
-        .filter(alloc)
-        .filter(|s| s.flags & elf::SHF_WRITE != 0)
-        .map(|s| u64::from(s.size))
-        .sum();
+    let (flash, ram) = flash_and_ram(&elf::sections(&bytes)?);
     let host = crate::qemu::host_binary()?;
     let out = output(
         Command::new(host)
@@ -371,4 +347,23 @@ fn measure_robot(dir: &Path, objdump: Option<&PathBuf>) -> Result<BTreeMap<Strin
         );
     }
     Ok(fig)
+}
+
+/// Flash (loaded sections with contents: text, rodata, data) and static RAM (writable loaded
+/// sections: data, bss) of a linked ELF's sections.
+fn flash_and_ram(sections: &[elf::Section]) -> (u64, u64) {
+    let alloc = |s: &&elf::Section| s.flags & elf::SHF_ALLOC != 0;
+    let flash = sections
+        .iter()
+        .filter(alloc)
+        .filter(|s| s.kind != elf::SHT_NOBITS)
+        .map(|s| u64::from(s.size))
+        .sum();
+    let ram = sections
+        .iter()
+        .filter(alloc)
+        .filter(|s| s.flags & elf::SHF_WRITE != 0)
+        .map(|s| u64::from(s.size))
+        .sum();
+    (flash, ram)
 }

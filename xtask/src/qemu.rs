@@ -173,20 +173,19 @@ mod serde_like {
     }
 }
 
+/// What a comparison with the host needs: QEMU, the firmware built (its directory) and the
+/// host simulator built (its path).
+pub fn prepare() -> Result<(PathBuf, PathBuf), Failures> {
+    ensure_program("qemu-system-arm", "qemu-system-arm").map_err(|e| vec![e])?;
+    let dir = build_firmware().map_err(|e| vec![format!("firmware build: {e}")])?;
+    let host = host_binary().map_err(|e| vec![format!("host build: {e}")])?;
+    Ok((dir, host))
+}
+
 pub fn run(args: &[String]) -> Result<(), Failures> {
     let bench = args.iter().any(|a| a == "--bench");
     let mut failures = Failures::new();
-    if let Err(e) = ensure_program("qemu-system-arm", "qemu-system-arm") {
-        return Err(vec![e]);
-    }
-    let dir = match build_firmware() {
-        Ok(d) => d,
-        Err(e) => return Err(vec![format!("firmware build: {e}")]),
-    };
-    let host = match host_binary() {
-        Ok(h) => h,
-        Err(e) => return Err(vec![format!("host build: {e}")]),
-    };
+    let (dir, host) = prepare()?;
     let mut compared = 0;
     let mut bench_rows = Vec::new();
     for bin in BINARIES {

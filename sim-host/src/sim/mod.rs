@@ -390,14 +390,7 @@ mod tests {
 
     #[test]
     fn stop_reasons_serialize_as_core_names_them() {
-        for r in [
-            StopReason::Explored,
-            StopReason::Stuck,
-            StopReason::Stalled,
-            StopReason::RoundLimit,
-            StopReason::NoProgress,
-            StopReason::Unreachable,
-        ] {
+        for r in StopReason::ALL {
             let mut json = Vec::new();
             StopReasonDef::serialize(&r, &mut serde_json::Serializer::new(&mut json)).unwrap();
             assert_eq!(
