@@ -3,8 +3,11 @@
 
 use core::fmt;
 
-/// Why a run ended.
+/// Why a run ended. `#[non_exhaustive]`: code outside core matches it with a wildcard arm
+/// (or goes through [`StopReason::ALL`] and [`StopReason::name`]), so a new reason is not a
+/// breaking change.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum StopReason {
     /// Coverage reached 1.
     Explored,

@@ -139,22 +139,26 @@ pub mod fault_label {
 }
 
 /// Serde of core's [`StopReason`] (core has no serde) by its name: `explored`, `stuck`,
-/// `stalled`, `round_limit`, `no_progress` or `unreachable`, as [`StopReason::name`] spells it.
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(remote = "StopReason", rename_all = "snake_case")]
-pub enum StopReasonDef {
-    /// Coverage reached 1.
-    Explored,
-    /// A round in which no agent had a path.
-    Stuck,
-    /// HEDAC: the tenth round without any move.
-    Stalled,
-    /// The round limit.
-    RoundLimit,
-    /// Nothing learned for the progress window.
-    NoProgress,
-    /// Nothing unknown reachable, for HEDAC.
-    Unreachable,
+/// `stalled`, `round_limit`, `no_progress` or `unreachable`, as [`StopReason::name`] spells it
+/// (`#[serde(with = "StopReasonDef")]`). Written against [`StopReason::ALL`], so a reason core
+/// adds (the enum is `#[non_exhaustive]`) is serialized without a change here.
+#[derive(Debug)]
+pub enum StopReasonDef {}
+
+impl StopReasonDef {
+    /// Serializes `r` as its name.
+    pub fn serialize<S: serde::Serializer>(r: &StopReason, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(r.name())
+    }
+
+    /// Reads a reason from its name.
+    pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<StopReason, D::Error> {
+        let name = <std::borrow::Cow<'de, str>>::deserialize(d)?;
+        StopReason::ALL
+            .into_iter()
+            .find(|r| r.name() == name)
+            .ok_or_else(|| serde::de::Error::custom(format!("{name:?} is not a stop reason")))
+    }
 }
 
 impl MethodSpec {
@@ -403,6 +407,9 @@ mod tests {
             .unwrap();
             assert_eq!(back, r);
         }
+        let bogus =
+            StopReasonDef::deserialize(&mut serde_json::Deserializer::from_str("\"bogus\""));
+        assert!(bogus.is_err());
     }
 
     #[test]
