@@ -4,7 +4,7 @@
 //! motors and the radio module (and for `cargo xtask hil`, where that board is the host).
 //!
 //! Each message is a [`postcard`] body followed by its CRC-16 (the radio frames' own,
-//! [`CRC16`](crate::wire::frame::CRC16)), COBS-encoded and ended by a zero byte: a receiver that
+//! [`CRC16`]), COBS-encoded and ended by a zero byte: a receiver that
 //! starts in the middle of a message, or hears garbage, drops bytes up to the next zero and
 //! counts one damaged message ([`Decoder`]). Messages borrow their byte fields (radio frames,
 //! maps) from the buffer they were decoded in; nothing is allocated.
@@ -15,13 +15,15 @@
 //! let n = encode(&ToRobot::Sensed(3), &mut wire).unwrap();
 //! assert_eq!(wire[n - 1], 0); // the delimiter
 //! let mut rx = Decoder::<64>::new();
-//! let mut got = None;
+//! let mut decoded = 0;
 //! for &b in &wire[..n] {
-//!     if let Some(Ok(msg)) = rx.push::<ToRobot>(b) {
-//!         got = Some(msg);
+//!     // `feed` takes the bytes; `message` decodes the one a delimiter completed.
+//!     if let Some(Ok(())) = rx.feed(b) {
+//!         assert_eq!(rx.message::<ToRobot>(), Ok(ToRobot::Sensed(3)));
+//!         decoded += 1;
 //!     }
 //! }
-//! assert_eq!(got, Some(ToRobot::Sensed(3)));
+//! assert_eq!(decoded, 1);
 //! ```
 
 use serde::{Deserialize, Serialize};
