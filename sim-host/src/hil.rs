@@ -99,7 +99,8 @@ pub struct HilResult {
 pub enum HilError {
     /// The setup (maze, starts, method) was refused.
     Sim(SimError),
-    /// A robot's emulator could not be started.
+    /// A robot's emulator could not be started, or the run asks for what the firmware
+    /// cannot do.
     Spawn(String),
     /// A robot broke the protocol, failed, or did not answer.
     Robot {
@@ -143,10 +144,10 @@ pub fn run_hil(
     faults: HilFaults,
 ) -> Result<HilResult, HilError> {
     if !FIRMWARE_METHODS.contains(&spec.kind) {
-        return Err(HilError::Sim(SimError::Radio(format!(
+        return Err(HilError::Spawn(format!(
             "the robot firmware carries cu_new and nf, not {}",
             spec.kind
-        ))));
+        )));
     }
     if let Some((k, _)) = faults.kill {
         if k >= starts.len() {
@@ -308,7 +309,7 @@ impl QemuNode {
             .arg(firmware)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
-            .stderr(Stdio::null())
+            .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| HilError::Spawn(format!("cannot start {}: {e}", qemu.display())))?;
         let (Some(stdin), Some(mut stdout)) = (child.stdin.take(), child.stdout.take()) else {
@@ -389,7 +390,23 @@ impl QemuNode {
                     return Err(self.fail(format!("no answer within {ANSWER_TIME:?}")));
                 }
                 Err(RecvTimeoutError::Disconnected) => {
-                    return Err(self.fail("its emulator has exited"));
+                    // Its output is closed: say what the emulator said last, if anything.
+                    let _ = self.child.wait();
+                    let mut said = String::new();
+                    if let Some(mut e) = self.child.stderr.take() {
+                        let _ = e.read_to_string(&mut said);
+                    }
+                    let said = said
+                        .lines()
+                        .find(|l| !l.trim().is_empty())
+                        .unwrap_or("")
+                        .trim()
+                        .to_owned();
+                    return Err(self.fail(if said.is_empty() {
+                        "its emulator has exited".to_owned()
+                    } else {
+                        format!("its emulator has exited: {said}")
+                    }));
                 }
             }
         }
