@@ -22,6 +22,14 @@ pub(crate) fn hil(a: &HilArgs) -> anyhow::Result<ExitCode> {
             a.firmware.display()
         );
     }
+    let head = std::fs::read(&a.firmware)
+        .with_context(|| format!("--firmware {}", a.firmware.display()))?;
+    if !head.starts_with(b"\x7fELF") {
+        anyhow::bail!(
+            "--firmware {}: not an ELF file (the robot binary is firmware-example/target/thumbv7m-none-eabi/release/robot)",
+            a.firmware.display()
+        );
+    }
     let (maze, starts, spec) = crate::run::setup(r)?;
     if let Some(k) = a.garbage {
         if k >= starts.len() {
