@@ -113,12 +113,8 @@ fn an_unexplorable_maze_has_no_bound_and_no_complete_run() {
         lower_bound(&g, &s, 2, 64, &mut scratch),
         Err(BoundError::Unexplorable { .. })
     ));
-    let m = AnyMethod::new(
-        MethodKind::CuNew,
-        &Params::default(),
-        Xoshiro256PlusPlus::seed_from_u64(0),
-    )
-    .unwrap();
+    let m = AnyMethod::<_, _, Xoshiro256PlusPlus>::seeded(MethodKind::CuNew, &Params::default())
+        .unwrap();
     let mut ex: Explorer<C, A, _> = Explorer::new(&g, &s, m, Config::default()).unwrap();
     let mut world = g.clone();
     assert_ne!(ex.run(&mut world).unwrap(), StopReason::Explored);
@@ -139,12 +135,9 @@ fn the_bound_of_a_large_maze_is_below_a_run() {
         let b = lower_bound(&g, &starts, 2, 256, &mut scratch).unwrap();
         let took = t.elapsed();
         println!("63x63 p {p}: {b:?} in {took:?}");
-        let m = AnyMethod::new(
-            MethodKind::CuZone,
-            &Params::default(),
-            Xoshiro256PlusPlus::seed_from_u64(0),
-        )
-        .unwrap();
+        let m =
+            AnyMethod::<_, _, Xoshiro256PlusPlus>::seeded(MethodKind::CuZone, &Params::default())
+                .unwrap();
         let mut ex: Box<Explorer<L, A, _>> =
             Box::new(Explorer::new(&g, &starts, m, Config::default()).unwrap());
         let mut world = g.clone();

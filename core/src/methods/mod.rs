@@ -257,7 +257,8 @@ pub struct Params {
     pub hedac_alpha: f64,
     /// HEDAC's Jacobi iterations per round.
     pub hedac_iterations: u32,
-    /// Seed of a method's own random source (cu_mnm's path ties).
+    /// Seed of a method's own random source (cu_mnm's path ties; see
+    /// [`AnyMethod::seeded`]).
     pub seed: u64,
 }
 
@@ -337,6 +338,16 @@ impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> AnyMethod<CELLS
             }
             MethodKind::CuZone => AnyMethod::CuZone(CuZone::with_lambda(lambda)),
         })
+    }
+}
+
+impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng + rand_core::SeedableRng>
+    AnyMethod<CELLS, AGENTS, R>
+{
+    /// Builds `kind` with `params`, cu_mnm's random source seeded from `params.seed` (as the
+    /// simulator seeds it), so that the parameters alone give the same run everywhere.
+    pub fn seeded(kind: MethodKind, params: &Params) -> Result<Self, ParamError> {
+        Self::new(kind, params, R::seed_from_u64(params.seed))
     }
 }
 
