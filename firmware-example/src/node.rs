@@ -242,6 +242,9 @@ impl Plan {
         if usize::from(s.mtu) > MAX_MTU {
             return Err("MTU larger than the firmware's");
         }
+        if !s.lambda.is_finite() || s.lambda < 0.0 {
+            return Err("lambda must be finite and at least 0");
+        }
         let method = match s.method {
             "cu_new" => Which::CuNew,
             "nf" => Which::Nf,

@@ -209,6 +209,10 @@ fn refuses_what_it_cannot_do_and_drops_garbage() {
     let start = (8u16).to_le_bytes();
     host.send(&ToRobot::Setup(setup(&start, "hedac")));
     assert!(matches!(host.recv(), Got::Failed(w) if w.contains("method")));
+    let mut nan = setup(&start, "cu_new");
+    nan.lambda = f64::NAN;
+    host.send(&ToRobot::Setup(nan));
+    assert!(matches!(host.recv(), Got::Failed(w) if w.contains("lambda")));
     let mut big = setup(&start, "nf");
     big.rows = 31;
     big.cols = 31;

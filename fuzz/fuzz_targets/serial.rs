@@ -1,6 +1,6 @@
 //! The serial link's decoder (core/src/serial.rs) on arbitrary bytes: every delimited message
-//! decodes to a value or an error, never a panic; every message that decodes re-encodes to
-//! bytes that decode to the same message; the count of dropped messages never exceeds the
+//! decodes to a value or an error, never a panic; every message that decodes re-encodes, and
+//! its encoding is stable (decode and encode again give the same bytes); the count of dropped messages never exceeds the
 //! count of delimiters.
 //!
 //! With bit 0 of the first byte set, the rest is cut into chunks (one length byte, then that
@@ -19,13 +19,18 @@ fn feed(bytes: &[u8]) {
         delimiters += u32::from(b == 0);
         if let Some(Ok(())) = to.feed(b) {
             if let Ok(m) = to.message::<ToRobot>() {
+                // Compared as bytes (a NaN lambda is not equal to itself): what decodes
+                // re-encodes, and the re-encoding decodes to a message that encodes the same.
                 let mut out = [0u8; MAX_ENCODED];
                 if let Ok(n) = encode(&m, &mut out) {
                     let mut again = Decoder::<MAX_ENCODED>::new();
                     let mut seen = false;
                     for &c in &out[..n] {
                         if let Some(Ok(())) = again.feed(c) {
-                            assert_eq!(again.message::<ToRobot>().as_ref(), Ok(&m));
+                            let back = again.message::<ToRobot>().expect("re-encoded message");
+                            let mut out2 = [0u8; MAX_ENCODED];
+                            let k = encode(&back, &mut out2).expect("encodes again");
+                            assert_eq!(&out[..n], &out2[..k]);
                             seen = true;
                         }
                     }
