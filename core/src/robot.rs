@@ -608,18 +608,13 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
     /// taken in yet (it does at its next [`catch_up`](Self::catch_up)).
     pub fn knows_all(&self, inbox: &[Report]) -> bool {
         let map = self.map();
-        let unknown = map.unknown_count();
         let carried: usize = inbox.iter().map(|r| r.learned.len()).sum();
-        if unknown == 0 || carried < unknown {
-            return unknown == 0;
+        if carried < map.unknown_count() {
+            return false;
         }
-        let cells = || inbox.iter().flat_map(|r| r.learned.iter().map(|&(c, _)| c));
-        // Each unknown cell counted once, where it first appears.
-        let new = cells()
-            .enumerate()
-            .filter(|&(k, c)| map.is_unknown(c) && cells().take(k).all(|d| d != c))
-            .count();
-        new == unknown
+        // Every unknown cell is in some report (stops at the first that is not).
+        map.unknown_cells()
+            .all(|c| inbox.iter().any(|r| r.learned.iter().any(|&(d, _)| d == c)))
     }
 
     /// This robot's index in the team.

@@ -405,10 +405,6 @@ mod tests {
     use super::*;
     use crate::grid::Terrain;
 
-    extern crate std;
-    use std::boxed::Box;
-    use std::vec::Vec;
-
     /// Encodes `msg`, feeds the bytes one by one and checks that exactly `msg` comes out.
     fn roundtrip(msg: &FromRobot<'_>) {
         let mut wire = [0u8; MAX_ENCODED];
@@ -417,7 +413,7 @@ mod tests {
             wire[..n - 1].iter().all(|&b| b != 0),
             "COBS leaves no zero inside"
         );
-        let mut rx = Box::new(Decoder::<MAX_ENCODED>::new());
+        let mut rx = Decoder::<MAX_ENCODED>::new();
         let mut decoded = 0;
         for &b in &wire[..n] {
             if let Some(r) = rx.push::<FromRobot>(b) {
@@ -436,7 +432,7 @@ mod tests {
             range: 2,
         };
         roundtrip(&m);
-        let frame: Vec<u8> = (0..=255u8).collect();
+        let frame: [u8; 256] = core::array::from_fn(|i| i as u8);
         roundtrip(&FromRobot::Send(&frame[..255]));
         let s = FromRobot::Summary(Summary {
             rounds: 77,
@@ -452,14 +448,13 @@ mod tests {
         let n = encode(&ToRobot::Drove(true), &mut wire).unwrap();
         let mut rx = Decoder::<64>::new();
         // Garbage, then a flipped bit, then the message intact.
-        let mut stream: Vec<u8> = Vec::from([7, 7, 0, 255, 0]);
-        let mut bad = wire[..n].to_vec();
+        let mut bad = wire;
         bad[1] ^= 0x10;
-        stream.extend(&bad);
-        stream.extend(&wire[..n]);
+        let garbage = [7, 7, 0, 255, 0];
+        let stream = garbage.iter().chain(&bad[..n]).chain(&wire[..n]);
         let mut good = 0;
         let mut errors = 0;
-        for b in stream {
+        for &b in stream {
             match rx.push::<ToRobot>(b) {
                 Some(Ok(ToRobot::Drove(true))) => good += 1,
                 Some(Ok(other)) => panic!("decoded {other:?}"),
@@ -475,10 +470,10 @@ mod tests {
     #[test]
     fn an_overlong_message_is_dropped_whole() {
         let mut rx = Decoder::<8>::new();
-        let mut results = Vec::new();
+        let mut results = heapless::Vec::<_, 4>::new();
         for b in [1u8; 20].into_iter().chain([0]) {
             if let Some(r) = rx.push::<ToRobot>(b) {
-                results.push(r.err());
+                results.push(r.err()).unwrap();
             }
         }
         assert_eq!(results, [Some(SerialError::TooLong)]);

@@ -312,3 +312,41 @@ fn setup_errors() {
         Some(SetupError::ViewRange { range: 5, .. })
     ));
 }
+
+#[test]
+fn knows_all_counts_the_inbox_once_per_cell() {
+    let grid: Grid<49> =
+        Grid::from_ascii("#######\n#.....#\n#.###.#\n#.....#\n#.#.#.#\n#.....#\n#######").unwrap();
+    let d = grid.dims();
+    let starts = [d.cell(1, 1).unwrap(), d.cell(5, 5).unwrap()];
+    let r: Robot<49, 2, Nf> =
+        Robot::new(d, &starts, 0, Nf, Config::default(), RobotConfig::default()).unwrap();
+    let unknown: Vec<Cell, 49> = r.map().unknown_cells().collect();
+    assert!(!unknown.is_empty() && !r.knows_all(&[]));
+    // Reports of a teammate that carry every unknown cell, the last one twice.
+    let report = |cells: &[Cell]| {
+        let mut learned = Vec::new();
+        for &c in cells {
+            learned.push((c, grid.terrain(c))).unwrap();
+        }
+        Report {
+            sender: 1,
+            round: 1,
+            pos: starts[1],
+            goal: starts[1],
+            done: false,
+            learned,
+        }
+    };
+    let mut inbox: Vec<Report, 4> = unknown.chunks(MAX_LEARNED).map(report).collect();
+    assert!(r.knows_all(&inbox));
+    // One cell missing, however many times another is repeated: not all.
+    let last = *unknown.last().unwrap();
+    let first = unknown[0];
+    for rep in &mut inbox {
+        if let Some(k) = rep.learned.iter().position(|&(c, _)| c == last) {
+            rep.learned[k] = (first, grid.terrain(first));
+        }
+    }
+    assert!(!r.knows_all(&inbox));
+}

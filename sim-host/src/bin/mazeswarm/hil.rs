@@ -51,10 +51,9 @@ pub(crate) fn hil(a: &HilArgs) -> anyhow::Result<ExitCode> {
     };
     let mut out = run_hil(&maze, &starts, &spec, comm, &a.firmware, &qemu, faults)
         .context("hardware-in-the-loop run")?;
-    let res = &mut out.result;
-    res.run = res
+    out.result.run = out
+        .result
         .run
-        .clone()
         .priced(&r.energy.energy.model())
         .bounded(mazeswarm_sim::bound::of(&maze, &starts, spec.view_range));
     if r.json {
