@@ -24,6 +24,7 @@ use crate::error::SetupError;
 use crate::grid::{Cell, Dims, Dir, Grid, Terrain};
 use crate::map::{Knowledge, KnownMap};
 use crate::methods::{Method, MethodKind};
+use crate::patch::Patch;
 use crate::search::Bfs;
 use crate::sense::{AgentId, World, sense};
 use crate::team::Team;
@@ -98,7 +99,7 @@ enum Turn<'a> {
     Plan,
     Reported {
         to: Option<Cell>,
-        learned: &'a [(Cell, Terrain)],
+        learned: &'a Patch,
         replan: bool,
     },
 }
@@ -420,11 +421,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
     /// assignment, the idle rule and the cycle watch. `replan`: also call the method's
     /// `next_cell` for the agent and ignore its answer, for a method that draws from a random
     /// source there (cu_mnm), so that the source advances as on the planner of the whole team.
-    pub fn step_reported(
-        &mut self,
-        report: Option<(Cell, &[(Cell, Terrain)])>,
-        replan: bool,
-    ) -> Step {
+    pub fn step_reported(&mut self, report: Option<(Cell, &Patch)>, replan: bool) -> Step {
         let turn = match report {
             Some((to, learned)) => Turn::Reported {
                 to: Some(to),
@@ -433,7 +430,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
             },
             None => Turn::Reported {
                 to: None,
-                learned: &[],
+                learned: &Patch::EMPTY,
                 replan,
             },
         };
@@ -533,7 +530,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
                 Turn::Reported { to, learned, .. } => {
                     // Reported cells only fill what is unknown: what this map knows (its own
                     // sensing, the ring) is never overwritten by a report.
-                    for &(c, t) in learned {
+                    for (c, t) in learned {
                         if self.team.map.is_unknown(c) {
                             self.team.map.learn(c, t);
                         }
@@ -764,9 +761,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
     /// Merges cells learned elsewhere (a teammate's report that came late, or was relayed)
     /// outside any turn; returns how many were unknown. A round in which this teaches
     /// something is not idle.
-    pub fn learn_reported(&mut self, learned: &[(Cell, Terrain)]) -> usize {
+    pub fn learn_reported(&mut self, learned: impl IntoIterator<Item = (Cell, Terrain)>) -> usize {
         let mut new = 0;
-        for &(c, t) in learned {
+        for (c, t) in learned {
             // Only unknown cells are filled: known ones (and the ring) keep their values.
             if self.team.map.is_unknown(c) {
                 new += usize::from(self.team.map.learn(c, t));

@@ -43,6 +43,7 @@ pub mod map;
 pub mod maze;
 pub mod methods;
 pub mod metrics;
+pub mod patch;
 pub mod robot;
 pub mod search;
 pub mod sense;

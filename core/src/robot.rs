@@ -29,6 +29,7 @@ pub mod message;
 
 use heapless::Vec;
 
+pub use crate::patch::Patch;
 pub use link::{Heard, Link, LinkStats};
 pub use message::{MAX_LEARNED, MAX_VIEW_RANGE, Report};
 
@@ -211,11 +212,8 @@ impl Unknowns {
         })
     }
 
-    fn learned<const CELLS: usize>(
-        &self,
-        map: &KnownMap<CELLS>,
-    ) -> Vec<(Cell, Terrain), MAX_LEARNED> {
-        let mut out = Vec::new();
+    fn learned<const CELLS: usize>(&self, map: &KnownMap<CELLS>) -> Patch {
+        let mut out = Patch::at(map.dims(), self.top, self.left);
         for (k, cell) in self.cells(map.dims()) {
             if self.bits & (1 << k) == 0 {
                 continue;
@@ -225,8 +223,8 @@ impl Unknowns {
                 Knowledge::Free => Terrain::Free,
                 Knowledge::Wall => Terrain::Wall,
             };
-            // At most 8 * R + 1 cells are new after one sensing, R <= MAX_VIEW_RANGE.
-            let _ = out.push((cell, t));
+            // The square has a side of at most 2 * (MAX_VIEW_RANGE + 1) + 1: the patch's.
+            let _ = out.insert(cell, t);
         }
         out
     }
@@ -319,10 +317,13 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
     /// The robot's first view: it senses from its start and returns the report of round 0
     /// to broadcast. Every robot starts before any robot takes its first turn. Nothing
     /// (an empty report) if called again.
+    // Not inlined: a firmware holds the robot, its link and its inbox in one frame, which
+    // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
+    #[inline(never)]
     pub fn start<W: World>(&mut self, world: &mut W) -> Result<Report, W::Error> {
         let at = self.position();
         if self.phase != Phase::New {
-            return Ok(self.report(at, Vec::new(), false));
+            return Ok(self.report(at, Patch::EMPTY, false));
         }
         let before = Unknowns::around(self.replica.map(), at, usize::from(self.view_range()));
         self.replica.sense_agent(world, self.me)?;
@@ -339,6 +340,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
     /// ends that round on the replica (the method's assignment), then those before it of this
     /// round — each from its report, or as "stayed, learned nothing" if none came. Once the
     /// robot is done it still takes in what it hears.
+    // Not inlined: a firmware holds the robot, its link and its inbox in one frame, which
+    // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
+    #[inline(never)]
     pub fn catch_up(&mut self, inbox: &[Report]) {
         if self.phase == Phase::New {
             return;
@@ -384,6 +388,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
     /// what it knows, moves through `world`, senses, and returns its report to broadcast. A
     /// move the world refuses is a turn spent in place. The turn in which the robot finds its
     /// planner stopped returns its final report (`done`); after that, `None`.
+    // Not inlined: a firmware holds the robot, its link and its inbox in one frame, which
+    // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
+    #[inline(never)]
     pub fn act<W: World>(&mut self, world: &mut W) -> Result<Option<Report>, W::Error> {
         if self.phase != Phase::Running {
             return Ok(None);
@@ -413,7 +420,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
         match step {
             Step::Finished(_) => {
                 self.phase = Phase::Silent;
-                return Ok(Some(self.report(at, Vec::new(), true)));
+                return Ok(Some(self.report(at, Patch::EMPTY, true)));
             }
             Step::Moved { from, to, .. } => {
                 self.refresh(from);
@@ -440,12 +447,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
         self.act(world)
     }
 
-    fn report(
-        &mut self,
-        pos: Cell,
-        learned: Vec<(Cell, Terrain), MAX_LEARNED>,
-        done: bool,
-    ) -> Report {
+    fn report(&mut self, pos: Cell, learned: Patch, done: bool) -> Report {
         self.stats.reports_sent += 1;
         self.stats.cells_sent += learned.len() as u32;
         Report {
@@ -500,7 +502,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
         self.refresh(from);
         match self
             .replica
-            .step_reported(Some((rep.pos, rep.learned.as_slice())), self.replan)
+            .step_reported(Some((rep.pos, &rep.learned)), self.replan)
         {
             Step::Finished(_) => {
                 // The replica's run is over: only the knowledge counts now.
@@ -601,11 +603,14 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
     /// Merges cells a teammate sent outside its turns (a catch-up answer): knowledge only,
     /// a cell already known keeps its value. Returns how many were new.
     pub fn learn_cells(&mut self, cells: &[(Cell, Terrain)]) -> usize {
-        self.replica.learn_reported(cells)
+        self.replica.learn_reported(cells.iter().copied())
     }
 
     /// True if this robot knows every cell, counting the reports in `inbox` that it has not
     /// taken in yet (it does at its next [`catch_up`](Self::catch_up)).
+    // Not inlined: a firmware holds the robot, its link and its inbox in one frame, which
+    // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
+    #[inline(never)]
     pub fn knows_all(&self, inbox: &[Report]) -> bool {
         let map = self.map();
         let carried: usize = inbox.iter().map(|r| r.learned.len()).sum();
@@ -614,7 +619,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
         }
         // Every unknown cell is in some report (stops at the first that is not).
         map.unknown_cells()
-            .all(|c| inbox.iter().any(|r| r.learned.iter().any(|&(d, _)| d == c)))
+            .all(|c| inbox.iter().any(|r| r.learned.contains(c)))
     }
 
     /// This robot's index in the team.

@@ -220,7 +220,7 @@ fn zones_keep_robots_apart_while_they_have_not_met() {
 #[test]
 fn reports_never_overwrite_what_a_robot_knows() {
     use mazeswarm_core::grid::{Grid, Terrain};
-    use mazeswarm_core::robot::{Report, RobotConfig};
+    use mazeswarm_core::robot::{Patch, Report, RobotConfig};
     use mazeswarm_core::{Config, Knowledge};
     let mut world: Grid<49> =
         Grid::from_ascii("#######\n#.....#\n#.###.#\n#.....#\n#.#.#.#\n#.....#\n#######").unwrap();
@@ -239,12 +239,15 @@ fn reports_never_overwrite_what_a_robot_knows() {
     let free = d.cell(1, 2).unwrap();
     let ring = d.cell(0, 3).unwrap();
     assert_eq!(robot.map().knowledge(free), Knowledge::Free);
-    let mut learned = heapless::Vec::new();
-    learned.push((free, Terrain::Wall)).unwrap();
-    learned.push((ring, Terrain::Free)).unwrap();
-    learned
-        .push((d.cell(3, 3).unwrap(), Terrain::Free))
-        .unwrap();
+    let learned = Patch::of(
+        d,
+        &[
+            (free, Terrain::Wall),
+            (ring, Terrain::Free),
+            (d.cell(3, 3).unwrap(), Terrain::Free),
+        ],
+    )
+    .unwrap();
     let lie = Report {
         sender: 1,
         round: 0,

@@ -51,7 +51,7 @@ use crate::wire::{
     self, DecodeError, DirtySet, EncodeError, Encoder, MAX_BATCH, Message, Receiver, State,
 };
 
-use super::{MAX_LEARNED, Report, Robot};
+use super::{Patch, Report, Robot};
 
 /// Messages in reassembly at once, per link.
 const SLOTS: usize = 2;
@@ -160,6 +160,9 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
     /// Sends `report` (if any) and what the catch-up exchange has due — the next part of this
     /// robot's digest, then one answer to teammates' digests — calling `emit` with each frame.
     /// `map` is the robot's map after its turn (the report's cells are read from it).
+    // Not inlined: a firmware holds the robot, its link and its inbox in one frame, which
+    // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
+    #[inline(never)]
     pub fn send<const CELLS: usize>(
         &mut self,
         report: Option<&Report>,
@@ -174,7 +177,7 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
                 goal: rep.goal,
             };
             self.dirty.clear();
-            for &(c, _) in &rep.learned {
+            for (c, _) in &rep.learned {
                 self.dirty.mark(c);
             }
             // One update, or several of the same round when the cells do not fit in one.
@@ -242,6 +245,9 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
     /// a [`Report`] for its next [`Robot::catch_up`], a digest schedules an answer, a catch-up
     /// answer is merged into the robot's map at once. Any bytes are accepted; a bad frame is
     /// dropped and counted.
+    // Not inlined: a firmware holds the robot, its link and its inbox in one frame, which
+    // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
+    #[inline(never)]
     pub fn receive<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>>(
         &mut self,
         frame: &[u8],
@@ -271,10 +277,11 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
                     self.ask |= round > h.saturating_add(1) || done;
                     *h = (*h).max(round);
                 }
-                let mut learned: Vec<(Cell, Terrain), MAX_LEARNED> = Vec::new();
+                // A turn's cells span at most a patch's square; any others (no robot of
+                // this protocol sends them) are merged at once.
+                let mut learned = Patch::spanning(robot.map().dims(), delta.cells());
                 for (c, t) in delta.cells() {
-                    if learned.push((c, t)).is_err() {
-                        // More than one turn's cells: merge the rest at once.
+                    if !learned.insert(c, t) {
                         robot.learn_cells(&[(c, t)]);
                     }
                 }

@@ -1,16 +1,16 @@
 //! What a robot tells its teammates after each of its turns (docs/decentralized.md §2): a
 //! plain in-memory value for now; its radio encoding is left to `core/src/wire`.
 
-use heapless::Vec;
-
-use crate::grid::{Cell, Terrain};
+use crate::grid::Cell;
+use crate::patch::Patch;
 use crate::sense::AgentId;
 
 /// The largest view range a robot's planner takes: what it newly sees in one turn then fits
 /// in a [`Report`] (at most `8 * R + 1` cells).
 pub const MAX_VIEW_RANGE: u8 = 4;
 
-/// The most cells one report carries: `8 * MAX_VIEW_RANGE + 1`.
+/// The most cells one report carries: `8 * MAX_VIEW_RANGE + 1` (all within a
+/// [`Patch`]'s square around where the sender stood).
 pub const MAX_LEARNED: usize = 8 * MAX_VIEW_RANGE as usize + 1;
 
 /// A robot's broadcast after its move and its sensing.
@@ -27,8 +27,9 @@ pub struct Report {
     /// The sender has stopped for good (its own map is complete, or its planner stopped):
     /// it stays where it is from now on and sends nothing more.
     pub done: bool,
-    /// The cells it newly learned in this turn, with their value, in row-major order.
-    pub learned: Vec<(Cell, Terrain), MAX_LEARNED>,
+    /// The cells it newly learned in this turn, with their value (they lie within
+    /// `MAX_VIEW_RANGE + 1` cells of where it stood, so a [`Patch`] holds them).
+    pub learned: Patch,
 }
 
 impl Report {

@@ -223,7 +223,7 @@ fn an_unheard_teammate_stops_blocking_after_the_expiry_and_counts_again_when_hea
         pos: d.cell(1, 5).unwrap(),
         goal: d.cell(1, 5).unwrap(),
         done: false,
-        learned: Vec::new(),
+        learned: Patch::EMPTY,
     };
     robot.catch_up(&[back]);
     assert_eq!(robot.roster()[1].standing, Standing::Heard);
@@ -259,10 +259,11 @@ fn a_done_teammate_blocks_and_a_done_robot_still_learns() {
         pos: starts[0],
         goal: starts[0],
         done: true,
-        learned: [1, 2, 3]
-            .iter()
-            .map(|&c| (d.cell(1, c).unwrap(), Terrain::Free))
-            .collect(),
+        learned: Patch::of(
+            d,
+            &[1, 2, 3].map(|c| (d.cell(1, c).unwrap(), Terrain::Free)),
+        )
+        .unwrap(),
     };
     robot.catch_up(&[done]);
     assert_eq!(robot.roster()[0].standing, Standing::Done);
@@ -325,9 +326,9 @@ fn knows_all_counts_the_inbox_once_per_cell() {
     assert!(!unknown.is_empty() && !r.knows_all(&[]));
     // Reports of a teammate that carry every unknown cell, the last one twice.
     let report = |cells: &[Cell]| {
-        let mut learned = Vec::new();
+        let mut learned = Patch::around(d, d.cell(3, 3).unwrap());
         for &c in cells {
-            learned.push((c, grid.terrain(c))).unwrap();
+            assert!(learned.insert(c, grid.terrain(c)));
         }
         Report {
             sender: 1,
@@ -344,8 +345,8 @@ fn knows_all_counts_the_inbox_once_per_cell() {
     let last = *unknown.last().unwrap();
     let first = unknown[0];
     for rep in &mut inbox {
-        if let Some(k) = rep.learned.iter().position(|&(c, _)| c == last) {
-            rep.learned[k] = (first, grid.terrain(first));
+        if rep.learned.remove(last).is_some() {
+            rep.learned.insert(first, grid.terrain(first));
         }
     }
     assert!(!r.knows_all(&inbox));

@@ -2,14 +2,17 @@
 //! numbering them and splitting a body over several frames when it does not fit in one.
 //!
 //! Frames are written back to back into one caller-provided buffer; [`Frames`] walks them
-//! (each frame's length is in its header). [`MAX_BATCH`] bytes always suffice.
+//! (each frame's length is in its header). [`MAX_BATCH`] bytes always suffice, and that
+//! buffer is the only one: a message's cells and its body are written into its far end and
+//! cut into frames in place, front to back (a frame never reaches the part of the body still
+//! to cut), so sending costs a robot no stack buffer of its own.
 
 use crate::grid::Dims;
 use crate::map::KnownMap;
 
 use super::delta::{self, DirtySet};
 use super::digest::{self, ENTRY_LEN};
-use super::frame::{HEADER_LEN, Header, OVERHEAD, write_frame};
+use super::frame::{HEADER_LEN, Header, OVERHEAD, seal_frame};
 use super::{EncodeError, MAX_BODY, MAX_FRAGMENTS, MAX_MTU, MIN_MTU, Message, State};
 
 /// Bytes of a message body besides its cells or digest entries, at most: the variant, a
@@ -83,30 +86,50 @@ impl Encoder {
         msg: &Message<'_>,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
-        let mut body = [0u8; MAX_BODY];
-        let n = msg.write_body(&mut body)?;
-        self.frames(round, body.get(..n).unwrap_or(&[]), out)
+        let at = out.len().saturating_sub(MAX_BODY);
+        let n = match out.get_mut(at..).map(|tail| msg.write_body(tail)) {
+            Some(Ok(n)) => n,
+            // A body that did not fit in a buffer shorter than a batch.
+            _ if out.len() < MAX_BATCH => {
+                return Err(EncodeError::BufferTooSmall { needed: MAX_BATCH });
+            }
+            Some(Err(e)) => return Err(e),
+            None => return Err(EncodeError::TooLarge),
+        };
+        self.frames(round, at, n, out)
     }
 
-    /// Splits a body into frames: `ceil(len / (mtu - 10))` fragments of equal size but the
-    /// last.
+    /// Cuts the body of `n` bytes at `out[at..]` into frames at the front of `out`:
+    /// `ceil(n / (mtu - 10))` fragments of equal size but the last.
     fn frames<'o>(
         &mut self,
         round: u16,
-        body: &[u8],
+        at: usize,
+        n: usize,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
         let piece = self.mtu() - OVERHEAD;
-        let count = body.len().div_ceil(piece).max(1);
-        if count > MAX_FRAGMENTS || body.is_empty() {
+        let count = n.div_ceil(piece).max(1);
+        if count > MAX_FRAGMENTS || n == 0 {
             return Err(EncodeError::TooLarge);
         }
-        let needed = body.len() + count * OVERHEAD;
+        let needed = n + count * OVERHEAD;
+        if at.checked_add(n).is_none_or(|end| end > out.len()) {
+            return Err(EncodeError::Invalid);
+        }
         if out.len() < needed {
             return Err(EncodeError::BufferTooSmall { needed });
         }
-        let mut at = 0;
-        for (k, chunk) in body.chunks(piece).enumerate() {
+        // The body moves to the very end: at least `count * OVERHEAD` bytes before it, so
+        // frame k (at k * (piece + OVERHEAD), its header and CRC around its chunk) ends
+        // before the body's chunk k + 1 begins.
+        let start = out.len() - n;
+        out.copy_within(at..at + n, start);
+        let mut w = 0;
+        for k in 0..count {
+            let from = start + k * piece;
+            let len = piece.min(n - k * piece);
+            out.copy_within(from..from + len, w + HEADER_LEN);
             let h = Header {
                 sender: self.me,
                 round,
@@ -114,13 +137,22 @@ impl Encoder {
                 index: k as u8,
                 count: count as u8,
             };
-            let rest = out.get_mut(at..).unwrap_or(&mut []);
-            at += write_frame(&h, chunk, rest)?;
+            let rest = out.get_mut(w..).unwrap_or(&mut []);
+            w += seal_frame(&h, len, rest)?;
         }
         self.seq = self.seq.wrapping_add(count as u16);
         Ok(Frames {
-            bytes: out.get(..at).unwrap_or(&[]),
+            bytes: out.get(..w).unwrap_or(&[]),
         })
+    }
+
+    /// Splits `out` into the room for a message's cells or digest entries (the front) and
+    /// for its body (the last [`MAX_BODY`] bytes); `None` if `out` is shorter than a batch.
+    fn rooms(out: &mut [u8]) -> Result<(&mut [u8], &mut [u8]), EncodeError> {
+        if out.len() < MAX_BATCH {
+            return Err(EncodeError::BufferTooSmall { needed: MAX_BATCH });
+        }
+        Ok(out.split_at_mut(out.len() - MAX_BODY))
     }
 
     /// An [`Message::Update`]: `state` and as many of `dirty`'s cells as fit in one body,
@@ -178,14 +210,16 @@ impl Encoder {
         check_state(state, map.dims())?;
         let (sizes, end) = delta::measure(map, dirty, MAX_BODY - BODY_RESERVE);
         let (packing, _) = sizes.best();
-        let mut cells = [0u8; MAX_BODY];
-        let d = delta::write(map, dirty, end, packing, &mut cells).ok_or(EncodeError::TooLarge)?;
+        let at = out.len().saturating_sub(MAX_BODY);
+        let (cells, body) = Self::rooms(out)?;
+        let d = delta::write(map, dirty, end, packing, cells).ok_or(EncodeError::TooLarge)?;
         let msg = match kind {
             Cells::Update(state) => Message::Update { state, delta: d },
             Cells::Final(state) => Message::Final { state, delta: d },
             Cells::CatchUp(to) => Message::CatchUp { to, delta: d },
         };
-        let frames = self.encode(round, &msg, out)?;
+        let n = msg.write_body(body)?;
+        let frames = self.frames(round, at, n, out)?;
         dirty.clear_below(end);
         Ok(frames)
     }
@@ -202,11 +236,16 @@ impl Encoder {
         out: &'o mut [u8],
     ) -> Result<(Frames<'o>, Option<usize>), EncodeError> {
         check_state(Some(state), map.dims())?;
-        let mut entries = [0u8; (MAX_BODY - BODY_RESERVE) / ENTRY_LEN * ENTRY_LEN];
-        let digest = digest::write(map, first, &mut entries);
+        let at = out.len().saturating_sub(MAX_BODY);
+        let (room, body) = Self::rooms(out)?;
+        let entries = room
+            .get_mut(..(MAX_BODY - BODY_RESERVE) / ENTRY_LEN * ENTRY_LEN)
+            .ok_or(EncodeError::BufferTooSmall { needed: MAX_BATCH })?;
+        let digest = digest::write(map, first, entries);
         let next = first + digest.len();
         let msg = Message::Digest { state, digest };
-        let frames = self.encode(round, &msg, out)?;
+        let n = msg.write_body(body)?;
+        let frames = self.frames(round, at, n, out)?;
         Ok((frames, (next < digest::blocks(map.dims())).then_some(next)))
     }
 }
@@ -262,6 +301,59 @@ mod tests {
         assert!(dirty.is_empty());
         assert_eq!(n, 2);
         assert_eq!(tx.next_seq(), 2);
+    }
+
+    /// Frames cut in place are the frames of the body cut from a copy, whatever the buffer.
+    #[test]
+    fn frames_cut_in_place_equal_frames_cut_from_a_copy() {
+        use crate::wire::frame::write_frame;
+        let d = Dims::new(15, 15).unwrap();
+        let mut map: KnownMap<225> = KnownMap::new(d).unwrap();
+        let mut all = DirtySet::<8>::new();
+        for c in d.cells().filter(|&c| !d.is_ring(c) && c.index() % 3 != 0) {
+            all.learn(&mut map, c, Terrain::Free);
+        }
+        let c = d.cell(2, 3).unwrap();
+        let st = State { pos: c, goal: c };
+        for mtu in [MIN_MTU, 27, 64, MAX_MTU] {
+            let (mut a, mut b) = ([0u8; MAX_BATCH], [0u8; 2 * MAX_BATCH + 7]);
+            let (mut da, mut db) = (all.clone(), all.clone());
+            let mut ta = Encoder::new(3, mtu).unwrap();
+            let mut tb = ta.clone();
+            let fa = ta
+                .encode_update(9, st, &map, &mut da, &mut a)
+                .unwrap()
+                .bytes();
+            let fb = tb
+                .encode_update(9, st, &map, &mut db, &mut b)
+                .unwrap()
+                .bytes();
+            assert_eq!(fa, fb, "mtu {mtu}");
+            // The same body, framed by write_frame from a copy.
+            let mut body = [0u8; MAX_BODY];
+            let mut at = 0;
+            for f in (Frames { bytes: fa }) {
+                let len = usize::from(f[HEADER_LEN - 1]);
+                body[at..at + len].copy_from_slice(&f[HEADER_LEN..HEADER_LEN + len]);
+                at += len;
+            }
+            let piece = mtu - OVERHEAD;
+            let count = at.div_ceil(piece);
+            let mut want = [0u8; MAX_BATCH];
+            let mut w = 0;
+            for (k, chunk) in body[..at].chunks(piece).enumerate() {
+                let h = Header {
+                    sender: 3,
+                    round: 9,
+                    seq: k as u16,
+                    index: k as u8,
+                    count: count as u8,
+                };
+                w += write_frame(&h, chunk, &mut want[w..]).unwrap();
+            }
+            assert_eq!(fa, &want[..w], "mtu {mtu}");
+            assert!(count > 1 || mtu == MAX_MTU, "mtu {mtu}: {count} fragments");
+        }
     }
 
     #[test]

@@ -49,39 +49,53 @@ pub struct Frame<'a> {
 /// Errors: a payload that is empty or longer than `MAX_MTU - OVERHEAD` bytes, fragment fields
 /// out of range (`EncodeError::Invalid`), or an `out` shorter than the frame.
 pub fn write_frame(header: &Header, payload: &[u8], out: &mut [u8]) -> Result<usize, EncodeError> {
+    check(header, payload.len())?;
+    let total = OVERHEAD + payload.len();
+    let Some(frame) = out.get_mut(..total) else {
+        return Err(EncodeError::BufferTooSmall { needed: total });
+    };
+    if let Some(p) = frame.get_mut(HEADER_LEN..HEADER_LEN + payload.len()) {
+        p.copy_from_slice(payload);
+    }
+    seal_frame(header, payload.len(), frame)
+}
+
+fn check(header: &Header, len: usize) -> Result<(), EncodeError> {
     let count = usize::from(header.count);
-    if payload.is_empty()
-        || payload.len() > MAX_MTU - OVERHEAD
+    if len == 0
+        || len > MAX_MTU - OVERHEAD
         || count == 0
         || count > MAX_FRAGMENTS
         || header.index >= header.count
     {
         return Err(EncodeError::Invalid);
     }
-    let total = OVERHEAD + payload.len();
+    Ok(())
+}
+
+/// Makes the front of `out`, whose payload of `len` bytes is already in place after the
+/// header's room, a frame: writes the header before the payload and the CRC after it, and
+/// returns the frame's length. Errors as [`write_frame`].
+pub(crate) fn seal_frame(
+    header: &Header,
+    len: usize,
+    out: &mut [u8],
+) -> Result<usize, EncodeError> {
+    check(header, len)?;
+    let total = OVERHEAD + len;
     let Some(frame) = out.get_mut(..total) else {
         return Err(EncodeError::BufferTooSmall { needed: total });
     };
     let [r0, r1] = header.round.to_le_bytes();
     let [s0, s1] = header.seq.to_le_bytes();
     let frag = (header.index << 4) | (header.count - 1);
-    let head = [
-        VERSION,
-        header.sender,
-        r0,
-        r1,
-        s0,
-        s1,
-        frag,
-        payload.len() as u8,
-    ];
+    let head = [VERSION, header.sender, r0, r1, s0, s1, frag, len as u8];
     let (h, rest) = frame.split_at_mut(HEADER_LEN);
     h.copy_from_slice(&head);
-    let (p, c) = rest.split_at_mut(payload.len());
-    p.copy_from_slice(payload);
+    let (p, c) = rest.split_at_mut(len);
     let mut digest = CRC16.digest();
     digest.update(&head);
-    digest.update(payload);
+    digest.update(p);
     c.copy_from_slice(&digest.finalize().to_le_bytes());
     Ok(total)
 }
