@@ -25,7 +25,7 @@ use crate::grid::{Cell, Dims, Dir, Grid, Terrain};
 use crate::map::{Knowledge, KnownMap};
 use crate::methods::{Method, MethodKind};
 use crate::patch::Patch;
-use crate::search::Bfs;
+use crate::search::{Bfs, Width};
 use crate::sense::{AgentId, World, sense};
 use crate::team::Team;
 
@@ -177,12 +177,14 @@ fn state_hash<const CELLS: usize, const AGENTS: usize>(team: &Team<CELLS, AGENTS
     h
 }
 
-/// A team of at most `AGENTS` agents exploring a maze of at most `CELLS` cells with method `M`.
+/// A team of at most `AGENTS` agents exploring a maze of at most `CELLS` cells with method `M`,
+/// its searches at width `S` (`u16`; `u8` for at most 255 cells halves their scratch, and
+/// decides the same: [`search`](crate::search)).
 #[derive(Clone, Debug)]
-pub struct Explorer<const CELLS: usize, const AGENTS: usize, M> {
+pub struct Explorer<const CELLS: usize, const AGENTS: usize, M, S: Width = u16> {
     team: Team<CELLS, AGENTS>,
     method: M,
-    bfs: Bfs<CELLS>,
+    bfs: Bfs<CELLS, S>,
     rounds: u32,
     round_limit: u32,
     progress_window: u32,
@@ -200,7 +202,9 @@ pub struct Explorer<const CELLS: usize, const AGENTS: usize, M> {
     stop: Option<StopReason>,
 }
 
-impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer<CELLS, AGENTS, M> {
+impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Width>
+    Explorer<CELLS, AGENTS, M, S>
+{
     const CAPACITY_OK: () = assert!(AGENTS > 0, "AGENTS must be at least 1");
 
     /// An explorer for the maze `grid` (its truth is used only to check the starts: inside,
@@ -636,7 +640,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Explorer
         self.team
             .map
             .unknown_cells()
-            .filter(|c| dist[c.index()] == crate::search::INF)
+            .filter(|c| dist[c.index()] == S::INF)
             .count()
     }
 

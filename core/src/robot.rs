@@ -38,6 +38,7 @@ use crate::explorer::{Config, Explorer, Step, StopReason};
 use crate::grid::{Cell, Dims, Dir, Terrain};
 use crate::map::{Knowledge, KnownMap};
 use crate::methods::Method;
+use crate::search::Width;
 use crate::sense::{AgentId, World};
 
 /// Rounds without a report after which a teammate's claims lapse, by default.
@@ -140,9 +141,9 @@ enum Phase {
 /// One robot's planner: robot `me` of a team of at most `AGENTS` on a maze of at most `CELLS`
 /// cells, with method `M`.
 #[derive(Clone, Debug)]
-pub struct Robot<const CELLS: usize, const AGENTS: usize, M> {
+pub struct Robot<const CELLS: usize, const AGENTS: usize, M, S: Width = u16> {
     me: AgentId,
-    replica: Explorer<CELLS, AGENTS, M>,
+    replica: Explorer<CELLS, AGENTS, M, S>,
     roster: Vec<Mate, AGENTS>,
     expiry: u32,
     replan: bool,
@@ -230,7 +231,9 @@ impl Unknowns {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CELLS, AGENTS, M> {
+impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Width>
+    Robot<CELLS, AGENTS, M, S>
+{
     /// The planner of robot `me` of a team starting at `starts` on a maze of `dims` (what a
     /// robot knows before it starts: the maze's size and where everyone starts).
     pub fn new(
@@ -628,7 +631,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>> Robot<CE
     }
 
     /// The team as this robot knows it: its map, everyone's last known position and goal.
-    pub fn replica(&self) -> &Explorer<CELLS, AGENTS, M> {
+    pub fn replica(&self) -> &Explorer<CELLS, AGENTS, M, S> {
         &self.replica
     }
 

@@ -1,9 +1,14 @@
 //! Breadth-first distances on the planning grid and the path rules of docs/model.md §3.
 //!
 //! Unknown cells are passable (optimistic), known walls block, and other agents block when
-//! asked to. Distances are `u16` with [`INF`] for unreachable cells. Paths are rebuilt by
+//! asked to. Distances read as `u16` with [`INF`] for unreachable cells. Paths are rebuilt by
 //! walking back from the goal, one cell at a time, to a neighbour one step closer to the start.
+//!
+//! A search keeps one integer of [`Width`] per cell for its distance and one per cell in its
+//! queue: `u16` on any map, or `u8` on maps of at most 255 cells, which halves the scratch
+//! (a 15x15 maze's [`Bfs`]: 450 bytes instead of 900). Both decide exactly the same.
 
+use core::fmt::Debug;
 use core::ops::Range;
 
 use heapless::Vec;
@@ -13,6 +18,64 @@ use crate::map::{AGENT, KnownMap, WALL};
 
 /// Distance of a cell the search did not reach.
 pub const INF: u16 = u16::MAX;
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for u8 {}
+    impl Sealed for u16 {}
+}
+
+/// The integer a search keeps per cell, for a distance or a cell's index: `u16` (maps of up
+/// to 65,535 cells) or `u8` (maps of at most [`MAX_CELLS`](Width::MAX_CELLS) = 255 cells,
+/// whose distances and indices are all below 255).
+pub trait Width: Copy + Eq + Debug + sealed::Sealed + 'static {
+    /// The distance of a cell not reached.
+    const INF: Self;
+    /// The most cells a map searched at this width may have.
+    const MAX_CELLS: usize;
+    /// The value as a `u16` ([`INF`] for `Self::INF`).
+    fn wide(self) -> u16;
+    /// A distance or a cell's index below `Self::INF` (callers keep to
+    /// [`MAX_CELLS`](Width::MAX_CELLS)).
+    fn narrow(v: u16) -> Self;
+}
+
+impl Width for u16 {
+    const INF: u16 = INF;
+    const MAX_CELLS: usize = u16::MAX as usize;
+    #[inline(always)]
+    fn wide(self) -> u16 {
+        self
+    }
+    #[inline(always)]
+    fn narrow(v: u16) -> u16 {
+        v
+    }
+}
+
+impl Width for u8 {
+    const INF: u8 = u8::MAX;
+    const MAX_CELLS: usize = u8::MAX as usize;
+    #[inline(always)]
+    fn wide(self) -> u16 {
+        if self == u8::MAX {
+            INF
+        } else {
+            u16::from(self)
+        }
+    }
+    #[inline(always)]
+    fn narrow(v: u16) -> u8 {
+        // Below 255 on maps of at most 255 cells.
+        v as u8
+    }
+}
+
+/// The distance `dist` holds for cell index `i` as a `u16` (`None` past its end).
+#[inline(always)]
+fn at<W: Width>(dist: &[W], i: usize) -> Option<u16> {
+    dist.get(i).map(|d| d.wide())
+}
 
 /// Whether other agents block a search (the searching agent's own cell never does).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,31 +110,34 @@ impl PathRule {
 
 /// Breadth-first search over a caller-provided distance slice (one entry per cell of the
 /// map), with `queue` as the FIFO. Stops early once `target` (if any) has its distance.
-pub fn bfs_into<const CELLS: usize>(
+pub fn bfs_into<const CELLS: usize, D: Width, Q: Width>(
     map: &KnownMap<CELLS>,
     start: Cell,
     blocking: Blocking,
     target: Option<Cell>,
-    dist: &mut [u16],
-    queue: &mut Vec<u16, CELLS>,
+    dist: &mut [D],
+    queue: &mut Vec<Q, CELLS>,
 ) {
     bfs_multi_into(map, &[start], blocking, target, dist, queue);
 }
 
 /// Breadth-first search from several starts at once (distance to the nearest start).
-pub fn bfs_multi_into<const CELLS: usize>(
+pub fn bfs_multi_into<const CELLS: usize, D: Width, Q: Width>(
     map: &KnownMap<CELLS>,
     starts: &[Cell],
     blocking: Blocking,
     target: Option<Cell>,
-    dist: &mut [u16],
-    queue: &mut Vec<u16, CELLS>,
+    dist: &mut [D],
+    queue: &mut Vec<Q, CELLS>,
 ) {
     let n = map.dims().len();
     let Some(dist) = dist.get_mut(..n) else {
         return;
     };
-    dist.fill(INF);
+    if n > D::MAX_CELLS.min(Q::MAX_CELLS) {
+        return;
+    }
+    dist.fill(D::INF);
     queue.clear();
     search(map, starts, blocking, target, dist, queue, |_, _| false);
 }
@@ -83,26 +149,27 @@ pub fn bfs_multi_into<const CELLS: usize>(
 ///
 /// Every cell reached is pushed on `queue` once, in order of distance, so the queue is also
 /// the list of the cells whose distance was set.
-fn search<const CELLS: usize>(
+fn search<const CELLS: usize, D: Width, Q: Width>(
     map: &KnownMap<CELLS>,
     starts: &[Cell],
     blocking: Blocking,
     target: Option<Cell>,
-    dist: &mut [u16],
-    queue: &mut Vec<u16, CELLS>,
-    mut stop: impl FnMut(u16, &[u16]) -> bool,
+    dist: &mut [D],
+    queue: &mut Vec<Q, CELLS>,
+    mut stop: impl FnMut(u16, &[Q]) -> bool,
 ) -> Option<(u16, Range<usize>)> {
     let dims = map.dims();
     let flags = map.flag_slice();
+    let zero = D::narrow(0);
     for &s in starts {
         let Some(ds) = dist.get_mut(s.index()) else {
             continue;
         };
-        if *ds == 0 {
+        if *ds == zero {
             continue;
         }
-        *ds = 0;
-        if queue.push(s.0).is_err() || target == Some(s) {
+        *ds = zero;
+        if queue.push(Q::narrow(s.0)).is_err() || target == Some(s) {
             return None;
         }
     }
@@ -132,10 +199,11 @@ fn search<const CELLS: usize>(
             return None;
         }
         d = d.saturating_add(1);
+        let dw = D::narrow(d);
         while head < level_end {
             let &i = queue.get(head)?;
             head += 1;
-            let i = usize::from(i);
+            let i = usize::from(i.wide());
             let next = if ring_closed {
                 [
                     i.wrapping_sub(cols),
@@ -157,10 +225,10 @@ fn search<const CELLS: usize>(
                 let (Some(dj), Some(&f)) = (dist.get_mut(j), flags.get(j)) else {
                     continue;
                 };
-                if *dj == INF && f & mask == 0 {
-                    *dj = d;
+                if *dj == D::INF && f & mask == 0 {
+                    *dj = dw;
                     // Each cell is pushed once: at most the map's cells, within capacity.
-                    if queue.push(j as u16).is_err() || j == target {
+                    if queue.push(Q::narrow(j as u16)).is_err() || j == target {
                         return None;
                     }
                 }
@@ -172,8 +240,8 @@ fn search<const CELLS: usize>(
 
 /// The neighbour of `cur` one step closer to the start, by `rule`.
 #[inline]
-pub fn step_back(dims: &Dims, dist: &[u16], cur: Cell, rule: PathRule) -> Option<Cell> {
-    let d = *dist.get(cur.index())?;
+pub fn step_back<W: Width>(dims: &Dims, dist: &[W], cur: Cell, rule: PathRule) -> Option<Cell> {
+    let d = at(dist, cur.index())?;
     if d == 0 || d == INF || cur.index() >= dims.len() {
         return None;
     }
@@ -189,20 +257,20 @@ pub fn step_back(dims: &Dims, dist: &[u16], cur: Cell, rule: PathRule) -> Option
             Dir::E if c + 1 < cols => Some(i + 1),
             _ => None,
         })
-        .find(|&n| dist.get(n) == Some(&(d - 1)))
+        .find(|&n| at(dist, n) == Some(d - 1))
         .map(|n| Cell(n as u16))
 }
 
 /// The cells one step closer to the start than `cur`, in S, N, E, W order.
-pub fn closer_neighbours(dims: &Dims, dist: &[u16], cur: Cell) -> Vec<Cell, 4> {
+pub fn closer_neighbours<W: Width>(dims: &Dims, dist: &[W], cur: Cell) -> Vec<Cell, 4> {
     let mut out = Vec::new();
-    let d = dist[cur.index()];
+    let d = at(dist, cur.index()).unwrap_or(INF);
     if d == 0 || d == INF {
         return out;
     }
     for dir in Dir::SNEW {
         if let Some(n) = dims.step(cur, dir) {
-            if dist[n.index()] == d - 1 {
+            if at(dist, n.index()) == Some(d - 1) {
                 // At most four neighbours: the push cannot fail.
                 let _ = out.push(n);
             }
@@ -213,14 +281,14 @@ pub fn closer_neighbours(dims: &Dims, dist: &[u16], cur: Cell) -> Vec<Cell, 4> {
 
 /// Walks the rule's path back from `goal`; calls `visit` on every cell from the goal to the
 /// start, both included. Returns false (visiting nothing) if `goal` is unreachable.
-pub fn walk_back(
+pub fn walk_back<W: Width>(
     dims: &Dims,
-    dist: &[u16],
+    dist: &[W],
     goal: Cell,
     rule: PathRule,
     mut visit: impl FnMut(Cell),
 ) -> bool {
-    if dist[goal.index()] == INF {
+    if at(dist, goal.index()).is_none_or(|d| d == INF) {
         return false;
     }
     let mut cur = goal;
@@ -234,38 +302,45 @@ pub fn walk_back(
 
 /// `path[1]` of the rule's path to `goal`: the first move. `None` if the goal is the start or
 /// unreachable.
-pub fn first_step(dims: &Dims, dist: &[u16], goal: Cell, rule: PathRule) -> Option<Cell> {
-    let d = *dist.get(goal.index())?;
+pub fn first_step<W: Width>(dims: &Dims, dist: &[W], goal: Cell, rule: PathRule) -> Option<Cell> {
+    let d = at(dist, goal.index())?;
     if d == 0 || d == INF || goal.index() >= dims.len() {
         return None;
     }
     let mut cur = goal;
     // Each step back lowers the distance by one: at most `d` steps.
-    while *dist.get(cur.index())? > 1 {
+    while at(dist, cur.index())? > 1 {
         cur = step_back(dims, dist, cur, rule)?;
     }
     Some(cur)
 }
 
-/// Scratch memory of one breadth-first search: a distance per cell and the queue.
-/// One caller-owned value serves every search of a planner.
+/// Scratch memory of one breadth-first search: a distance per cell and the queue, each an
+/// integer of width `W` (`u16` by default; `u8` for a capacity of at most 255 cells, checked
+/// at compile time). One caller-owned value serves every search of a planner.
 #[derive(Clone, Debug)]
-pub struct Bfs<const CELLS: usize> {
-    dist: [u16; CELLS],
-    queue: Vec<u16, CELLS>,
+pub struct Bfs<const CELLS: usize, W: Width = u16> {
+    dist: [W; CELLS],
+    queue: Vec<W, CELLS>,
 }
 
-impl<const CELLS: usize> Default for Bfs<CELLS> {
+impl<const CELLS: usize, W: Width> Default for Bfs<CELLS, W> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const CELLS: usize> Bfs<CELLS> {
+impl<const CELLS: usize, W: Width> Bfs<CELLS, W> {
+    const FITS: () = assert!(
+        CELLS <= W::MAX_CELLS,
+        "a u8 search takes at most 255 cells: use u16"
+    );
+
     /// Empty scratch.
     pub const fn new() -> Self {
+        let () = Self::FITS;
         Bfs {
-            dist: [INF; CELLS],
+            dist: [W::INF; CELLS],
             queue: Vec::new(),
         }
     }
@@ -275,11 +350,11 @@ impl<const CELLS: usize> Bfs<CELLS> {
     // what it visits, not the whole map.
     fn clean(&mut self) {
         if self.queue.len() >= CELLS / 4 {
-            self.dist.fill(INF);
+            self.dist.fill(W::INF);
         } else {
             for &c in &self.queue {
-                if let Some(d) = self.dist.get_mut(usize::from(c)) {
-                    *d = INF;
+                if let Some(d) = self.dist.get_mut(usize::from(c.wide())) {
+                    *d = W::INF;
                 }
             }
         }
@@ -292,7 +367,7 @@ impl<const CELLS: usize> Bfs<CELLS> {
         starts: &[Cell],
         blocking: Blocking,
         target: Option<Cell>,
-        stop: impl FnMut(u16, &[u16]) -> bool,
+        stop: impl FnMut(u16, &[W]) -> bool,
     ) -> Option<(u16, Range<usize>)> {
         self.clean();
         let n = map.dims().len();
@@ -335,17 +410,17 @@ impl<const CELLS: usize> Bfs<CELLS> {
         mut accept: impl FnMut(Cell) -> bool,
     ) -> Option<(u16, Range<usize>)> {
         self.go(map, starts, blocking, None, |_, level| {
-            level.iter().any(|&c| accept(Cell(c)))
+            level.iter().any(|&c| accept(Cell(c.wide())))
         })
     }
 
     /// Runs a search writing into another distance slice, using this scratch's queue.
-    pub fn run_into(
+    pub fn run_into<D: Width>(
         &mut self,
         map: &KnownMap<CELLS>,
         start: Cell,
         blocking: Blocking,
-        dist: &mut [u16],
+        dist: &mut [D],
     ) {
         // Leaves `self.dist` all INF, so the queue's new content keeps the invariant.
         self.clean();
@@ -357,15 +432,16 @@ impl<const CELLS: usize> Bfs<CELLS> {
         self.go(map, starts, blocking, None, |_, _| false);
     }
 
-    /// Distances of the last search ([`INF`] = unreachable, or not reached by a search that
-    /// stopped early).
-    pub fn dist(&self) -> &[u16] {
+    /// Distances of the last search ([`Width::INF`] = unreachable, or not reached by a search
+    /// that stopped early); read them with [`Width::wide`], or pass them to [`walk_back`],
+    /// [`step_back`] and [`first_step`].
+    pub fn dist(&self) -> &[W] {
         &self.dist
     }
 
     /// Distance of one cell from the last search's start, `None` if unreachable.
     pub fn distance(&self, c: Cell) -> Option<u16> {
-        match self.dist.get(c.index()).copied().unwrap_or(INF) {
+        match at(&self.dist, c.index()).unwrap_or(INF) {
             INF => None,
             d => Some(d),
         }
@@ -378,7 +454,7 @@ impl<const CELLS: usize> Bfs<CELLS> {
             .get(range)
             .unwrap_or(&[])
             .iter()
-            .map(|&c| Cell(c))
+            .map(|&c| Cell(c.wide()))
     }
 
     /// Number of cells the last search reached.

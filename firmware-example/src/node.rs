@@ -32,6 +32,9 @@ pub const AGENTS: usize = 10;
 /// several parts, or one heard late). A report beyond is dropped and counted
 /// ([`HeardKind::InboxFull`]).
 pub const INBOX: usize = AGENTS;
+/// The integer its searches keep per cell: bytes, as a 15x15 maze has fewer than 255 cells
+/// (the planner's search scratch takes 450 bytes instead of 900, and decides the same).
+pub type Scratch = u8;
 /// The largest radio frame it takes, bytes.
 pub const MAX_MTU: usize = 64;
 /// The largest serial message it receives: a frame of [`MAX_MTU`] with its envelope.
@@ -283,7 +286,7 @@ impl Plan {
 /// [`serve`]) or a port failure.
 // Not inlined: each method's session has its own frame, and only one is live at a time.
 #[inline(never)]
-fn session<P: Read + Write, T: Meter, M: Method<CELLS, AGENTS>>(
+fn session<P: Read + Write, T: Meter, M: Method<CELLS, AGENTS, Scratch>>(
     port: &mut Port<'_, P, T>,
     plan: &Plan,
     method: M,
@@ -291,7 +294,7 @@ fn session<P: Read + Write, T: Meter, M: Method<CELLS, AGENTS>>(
     let refuse =
         |port: &mut Port<'_, P, T>, why| port.send(&FromRobot::Failed(why)).map(|()| Next::Wait);
     // Built in place: no `Result` of a whole planner on the stack.
-    let mut robot: Robot<CELLS, AGENTS, M> = Robot::idle(method);
+    let mut robot: Robot<CELLS, AGENTS, M, Scratch> = Robot::idle(method);
     if robot
         .reset(plan.dims, &plan.starts, plan.me, plan.config, plan.robot)
         .is_err()
@@ -402,7 +405,7 @@ fn session<P: Read + Write, T: Meter, M: Method<CELLS, AGENTS>>(
                     digests_sent: l.digests_sent,
                     serial_dropped: port.rx.dropped(),
                     stack_used: port.meter.stack_used(),
-                    planner_bytes: core::mem::size_of::<Robot<CELLS, AGENTS, M>>() as u32,
+                    planner_bytes: core::mem::size_of::<Robot<CELLS, AGENTS, M, Scratch>>() as u32,
                     link_bytes: core::mem::size_of::<Link<AGENTS, WORDS>>() as u32,
                     inbox_bytes: core::mem::size_of::<Inbox>() as u32,
                     calibration: port.meter.calibration(),

@@ -153,3 +153,91 @@ proptest! {
         }
     }
 }
+
+/// Mazes of at most 15x15 (225 cells), for searches kept in bytes.
+const SMALL: usize = 225;
+
+fn small_world(
+    size: usize,
+    p: f64,
+    agents: usize,
+    seed: u64,
+) -> (Grid<SMALL>, heapless::Vec<Cell, 10>) {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let g: Grid<SMALL> = maze::generate(size, size, p, &mut rng).unwrap();
+    let mut starts = heapless::Vec::new();
+    maze::place_agents(&g, agents.min(g.free_count()), &mut rng, &mut starts).unwrap();
+    (g, starts)
+}
+
+fn small_explorer<S: mazeswarm_core::search::Width>(
+    kind: MethodKind,
+    g: &Grid<SMALL>,
+    starts: &[Cell],
+    seed: u64,
+) -> Explorer<SMALL, 10, AnyMethod<SMALL, 10, Xoshiro256PlusPlus>, S> {
+    let m = AnyMethod::new(
+        kind,
+        &Params::default(),
+        Xoshiro256PlusPlus::seed_from_u64(seed),
+    )
+    .unwrap();
+    Explorer::new(g, starts, m, Config::default()).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    /// Searches kept in bytes (`u8`, maps of at most 255 cells) decide exactly as searches kept
+    /// in `u16`: for every method, step by step, the same positions and goals, and the same
+    /// rounds, cost and stop reason.
+    #[test]
+    fn byte_searches_decide_as_u16_searches(
+        size in 5usize..=15,
+        p in prop_oneof![Just(0.15), Just(0.85), 0.0..=1.0f64],
+        agents in 1usize..=10,
+        seed in any::<u64>(),
+        k in 0usize..8,
+    ) {
+        let kind = MethodKind::EVERY[k];
+        let (g, starts) = small_world(size, p, agents, seed);
+        let (mut g16, mut g8) = (g.clone(), g);
+        let mut wide = small_explorer::<u16>(kind, &g16, &starts, seed);
+        let mut narrow = small_explorer::<u8>(kind, &g8, &starts, seed);
+        loop {
+            let (Ok(a), Ok(b)) = (wide.step_agent(&mut g16), narrow.step_agent(&mut g8));
+            prop_assert_eq!(a, b);
+            prop_assert_eq!(wide.positions(), narrow.positions());
+            prop_assert_eq!(wide.goals(), narrow.goals());
+            if let Step::Finished(_) = a {
+                break;
+            }
+        }
+        prop_assert_eq!((wide.rounds(), wide.cost()), (narrow.rounds(), narrow.cost()));
+    }
+
+    /// Byte-wide distances equal `u16` distances from the same start, agents blocking or not.
+    #[test]
+    fn byte_distances_equal_u16_distances(size in 3usize..=15, p in 0.0..=1.0f64, seed in any::<u64>(), occ in 0.0..0.3f64) {
+        let g: Grid<SMALL> = maze::generate(size, size, p, &mut Xoshiro256PlusPlus::seed_from_u64(seed)).unwrap();
+        let d = g.dims();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x51);
+        let mut m: KnownMap<SMALL> = KnownMap::new(d).unwrap();
+        for c in d.cells() {
+            m.learn(c, g.terrain(c));
+            if g.is_free(c) && mazeswarm_core::unit_f64(&mut rng) < occ {
+                m.set_occupied(c, true);
+            }
+        }
+        let start = d.cells().find(|&c| g.is_free(c)).unwrap_or(d.cell(0, 0).unwrap());
+        let (mut wide, mut narrow): (Bfs<SMALL>, Bfs<SMALL, u8>) = (Bfs::new(), Bfs::new());
+        for blocking in [Blocking::Agents, Blocking::NoAgents] {
+            wide.run(&m, start, blocking, None);
+            narrow.run(&m, start, blocking, None);
+            for c in d.cells() {
+                prop_assert_eq!(wide.distance(c), narrow.distance(c));
+            }
+            prop_assert!(wide.reached(0..wide.reached_len()).eq(narrow.reached(0..narrow.reached_len())));
+        }
+    }
+}

@@ -220,7 +220,7 @@ fn foreign_cells_and_bad_parameters_are_no_panic() {
         assert_eq!(first_step(&d, dist, foreign, PathRule::Lex), None);
         assert_eq!(step_back(&d, dist, foreign, PathRule::Lex), None);
     }
-    assert_eq!(first_step(&d, &[], start, PathRule::Lex), None);
+    assert_eq!(first_step::<u16>(&d, &[], start, PathRule::Lex), None);
 
     // HEDAC: alpha 0 is rejected by the checked constructor, and the unchecked one runs.
     assert_eq!(

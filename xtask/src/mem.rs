@@ -9,7 +9,8 @@
 //! - that no allocator is linked, and how many panic call sites are.
 //!
 //! A figure above its budget, or above the hard targets (cu_new 15x15 x 10 agents: 4 KiB of
-//! RAM; 64x64 x 16 agents: 32 KiB), fails. `--save` rewrites the budget from the figures.
+//! RAM; 64x64 x 16 agents: 32 KiB; the `robot` binary: a planner of at most 2 KiB, 4 KiB of
+//! RAM in all), fails. `--save` rewrites the budget from the figures.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -22,15 +23,12 @@ use crate::util::{Failures, ensure_component, output};
 const BUDGET: &str = "firmware-example/mem-budget.txt";
 
 /// The hard targets: static RAM plus measured stack, and the robot planner's `size_of`, bytes.
-const TARGETS: [(&str, u64); 3] = [
+const TARGETS: [(&str, u64); 4] = [
     ("cu_new.ram_total", 4096),
     ("cu_new_64.ram_total", 32 * 1024),
     ("robot.planner", 2048),
+    ("robot.ram_total", 4096),
 ];
-
-/// Targets not met yet: reported, checked against the budget like every figure, but not
-/// failing on their own (issue 11: the robot binary's RAM).
-const GOALS: [(&str, u64); 1] = [("robot.ram_total", 4096)];
 
 fn llvm_objdump() -> Result<PathBuf, String> {
     ensure_component("llvm-tools")?;
@@ -252,10 +250,11 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
             None => failures.push(format!("{k} was not measured")),
         }
     }
-    for (k, goal) in GOALS {
+    println!();
+    for (k, limit) in TARGETS {
         if let Some(&v) = figures.get(k) {
-            let met = if v <= goal { "met" } else { "NOT met yet" };
-            println!("\ntarget {k} <= {goal} bytes: {v} bytes, {met}");
+            let spare = limit.saturating_sub(v);
+            println!("target {k} <= {limit} bytes: {v} bytes ({spare} to spare)");
         }
     }
     let budget_path = crate::util::root().join(BUDGET);
@@ -266,7 +265,7 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
              # Checked with a little slack for flash (0.5%, at least 128 B), stack and RAM (64 B)\n\
              # and panic sites (2): code placement varies slightly with the checkout's path.\n\
              # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new_64.ram_total <= 32768,\n\
-             # robot.planner <= 2048. Target not met yet (reported, not failing): robot.ram_total <= 4096.\n\
+             # robot.planner <= 2048, robot.ram_total <= 4096.\n\
              # robot.stack is the deepest stack of ten robots in one hardware-in-the-loop run.\n",
         );
         for (k, v) in &figures {

@@ -8,7 +8,7 @@ use heapless::Vec;
 
 use crate::grid::Cell;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, INF};
+use crate::search::{Bfs, Blocking, INF, Width};
 use crate::team::Team;
 
 /// Bautin et al.'s minimum-position assignment. Holds the agents-by-cells distance table.
@@ -76,9 +76,9 @@ impl Best {
 }
 
 /// Fills row `k` of `table` with agent `k`'s distances, agents not blocking.
-pub(crate) fn fill_table<const CELLS: usize, const AGENTS: usize>(
+pub(crate) fn fill_table<const CELLS: usize, const AGENTS: usize, W: Width>(
     team: &Team<CELLS, AGENTS>,
-    bfs: &mut Bfs<CELLS>,
+    bfs: &mut Bfs<CELLS, W>,
     table: &mut [[u16; CELLS]],
 ) {
     for (k, row) in table.iter_mut().enumerate().take(team.len()) {
@@ -88,12 +88,14 @@ pub(crate) fn fill_table<const CELLS: usize, const AGENTS: usize>(
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuBso<CELLS, AGENTS> {
+impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
+    for CuBso<CELLS, AGENTS>
+{
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuBso)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, _initial: bool) {
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, _initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }

@@ -6,7 +6,7 @@
 use core::f64::consts::PI;
 
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, PathRule};
+use crate::search::{Bfs, Blocking, PathRule, Width};
 use crate::sense::unex;
 use crate::team::Team;
 
@@ -32,12 +32,12 @@ impl CuJgr {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuJgr {
+impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W> for CuJgr {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuJgr)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
@@ -57,7 +57,9 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuJgr {
                     .filter(|&c| map.is_unknown(c))
             };
             // The last of them is the farthest.
-            let l_max = reachable().last().map(|c| u32::from(dist[c.index()]) + 1);
+            let l_max = reachable()
+                .last()
+                .map(|c| u32::from(dist[c.index()].wide()) + 1);
             let mut goal = at;
             if let Some(l_max) = l_max {
                 // The first cell in row-major order with a score strictly greater than every
@@ -71,7 +73,7 @@ impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuJgr {
                 let max_unex = 8 * u32::from(range);
                 let mut best = -1.0;
                 for a in reachable() {
-                    let l = u32::from(dist[a.index()]) + 1;
+                    let l = u32::from(dist[a.index()].wide()) + 1;
                     if score(max_unex, l) < best {
                         break;
                     }

@@ -9,7 +9,7 @@ use rand_core::Rng;
 use crate::grid::Cell;
 use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, INF, closer_neighbours};
+use crate::search::{Bfs, Blocking, INF, Width, closer_neighbours};
 use crate::sense::AgentId;
 use crate::team::Team;
 use crate::util::below;
@@ -27,12 +27,14 @@ impl<R: Rng> CuMnm<R> {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize, R: Rng> Method<CELLS, AGENTS> for CuMnm<R> {
+impl<const CELLS: usize, const AGENTS: usize, R: Rng, W: Width> Method<CELLS, AGENTS, W>
+    for CuMnm<R>
+{
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuMnm)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
@@ -69,7 +71,7 @@ impl<const CELLS: usize, const AGENTS: usize, R: Rng> Method<CELLS, AGENTS> for 
         &mut self,
         team: &Team<CELLS, AGENTS>,
         agent: AgentId,
-        bfs: &mut Bfs<CELLS>,
+        bfs: &mut Bfs<CELLS, W>,
     ) -> Option<Cell> {
         let start = team.position(agent);
         let goal = team.goals()[agent];
@@ -79,11 +81,11 @@ impl<const CELLS: usize, const AGENTS: usize, R: Rng> Method<CELLS, AGENTS> for 
         bfs.run(team.map(), start, Blocking::Agents, Some(goal));
         let dims = team.dims();
         let dist = bfs.dist();
-        if dist[goal.index()] == INF {
+        if dist[goal.index()].wide() == INF {
             return None;
         }
         let mut cur = goal;
-        while dist[cur.index()] > 1 {
+        while dist[cur.index()].wide() > 1 {
             let options = closer_neighbours(&dims, dist, cur);
             cur = *options.get(below(&mut self.rng, options.len() as u32) as usize)?;
         }

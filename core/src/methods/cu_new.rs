@@ -10,7 +10,7 @@ use heapless::Vec;
 use crate::grid::Cell;
 use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, INF, PathRule, walk_back};
+use crate::search::{Bfs, Blocking, INF, PathRule, Width, walk_back};
 use crate::sense::{AgentId, unex};
 use crate::team::Team;
 
@@ -42,11 +42,11 @@ impl CuNew {
 
     /// `choose(agent, R)`: searches from the agent only as far as the nearest cells of R;
     /// `reserved` are the cells not in R.
-    fn choose<const CELLS: usize, const AGENTS: usize>(
+    fn choose<const CELLS: usize, const AGENTS: usize, W: Width>(
         &self,
         team: &Team<CELLS, AGENTS>,
         agent: AgentId,
-        bfs: &mut Bfs<CELLS>,
+        bfs: &mut Bfs<CELLS, W>,
         reserved: &[Cell],
     ) -> Cell {
         let at = team.position(agent);
@@ -118,7 +118,7 @@ impl CuNew {
                 goal = k;
             }
         }
-        debug_assert!(dist[goal.index()] != INF);
+        debug_assert!(dist[goal.index()].wide() != INF);
         goal
     }
 }
@@ -158,12 +158,12 @@ pub(crate) fn assign_distinct<const CELLS: usize, const AGENTS: usize>(
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuNew {
+impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W> for CuNew {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuNew)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
         let unknown = team.map().unknown_count();
         if unknown == 0 {
             return;

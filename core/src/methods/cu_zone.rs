@@ -23,7 +23,7 @@
 use crate::grid::Cell;
 use crate::methods::cu_new::assign_distinct;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, INF, PathRule, walk_back};
+use crate::search::{Bfs, Blocking, INF, PathRule, Width, walk_back};
 use crate::sense::{AgentId, unex};
 use crate::team::Team;
 
@@ -156,11 +156,11 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
 
     /// `choose(agent, R)` with the effective distance: `bfs` holds the agent's distances;
     /// `reserved` are the cells not in R.
-    fn choose(
+    fn choose<W: Width>(
         &self,
         team: &Team<CELLS, AGENTS>,
         agent: AgentId,
-        bfs: &Bfs<CELLS>,
+        bfs: &Bfs<CELLS, W>,
         reserved: &[Cell],
     ) -> Cell {
         let at = team.position(agent);
@@ -168,7 +168,7 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
         let in_r = |c: Cell| !reserved.contains(&c);
         let mut min: Option<(Cell, f64, usize)> = None;
         for k in team.map().unknown_cells() {
-            let d = dist[k.index()];
+            let d = dist[k.index()].wide();
             if d == INF || !in_r(k) {
                 continue;
             }
@@ -189,7 +189,7 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
         let range = team.view_range();
         let nearest = || {
             team.map().unknown_cells().filter(move |&k| {
-                let d = dist[k.index()];
+                let d = dist[k.index()].wide();
                 d != INF && in_r(k) && self.effective(team, agent, k, d) == min_e
             })
         };
@@ -227,12 +227,14 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for CuZone<CELLS, AGENTS> {
+impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
+    for CuZone<CELLS, AGENTS>
+{
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuZone)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
         let unknown = team.map().unknown_count();
         if unknown == 0 {
             return;

@@ -5,19 +5,19 @@
 
 use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, PathRule};
+use crate::search::{Bfs, Blocking, PathRule, Width};
 use crate::team::Team;
 
 /// The flood-fill baseline.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FloodFill;
 
-impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for FloodFill {
+impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W> for FloodFill {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::FloodFill)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, _initial: bool) {
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, _initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }

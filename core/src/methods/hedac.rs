@@ -11,7 +11,7 @@ use fixed::types::I16F16;
 
 use crate::grid::{Cell, Dir};
 use crate::methods::{Method, MethodKind, ParamError, StopPolicy};
-use crate::search::Bfs;
+use crate::search::{Bfs, Width};
 use crate::sense::AgentId;
 use crate::stop::StopReason;
 use crate::team::Team;
@@ -250,7 +250,7 @@ fn sweep<T: FieldNum>(
     changed
 }
 
-impl<T: FieldNum, const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS>
+impl<T: FieldNum, const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
     for Hedac<T, CELLS>
 {
     fn kind(&self) -> Option<MethodKind> {
@@ -261,13 +261,19 @@ impl<T: FieldNum, const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS>
         self.compute(team);
     }
 
-    fn assign(&mut self, _team: &mut Team<CELLS, AGENTS>, _bfs: &mut Bfs<CELLS>, _initial: bool) {}
+    fn assign(
+        &mut self,
+        _team: &mut Team<CELLS, AGENTS>,
+        _bfs: &mut Bfs<CELLS, W>,
+        _initial: bool,
+    ) {
+    }
 
     fn next_cell(
         &mut self,
         team: &Team<CELLS, AGENTS>,
         agent: AgentId,
-        _bfs: &mut Bfs<CELLS>,
+        _bfs: &mut Bfs<CELLS, W>,
     ) -> Option<Cell> {
         let map = team.map();
         let dims = map.dims();

@@ -11,7 +11,7 @@ use crate::stop::StopReason;
 
 pub use crate::error::ParamError;
 use crate::grid::Cell;
-use crate::search::{Bfs, Blocking, PathRule, first_step};
+use crate::search::{Bfs, Blocking, PathRule, Width, first_step};
 use crate::sense::AgentId;
 use crate::team::Team;
 
@@ -34,7 +34,7 @@ pub use hedac::{FieldNum, Hedac};
 pub use nf::Nf;
 
 /// An exploration method: goal assignment and the choice of each agent's next cell.
-pub trait Method<const CELLS: usize, const AGENTS: usize> {
+pub trait Method<const CELLS: usize, const AGENTS: usize, W: Width = u16> {
     /// Which of the built-in methods this is; `None` (the default) for a method defined
     /// elsewhere (`core/examples/custom_method.rs`).
     fn kind(&self) -> Option<MethodKind> {
@@ -65,7 +65,7 @@ pub trait Method<const CELLS: usize, const AGENTS: usize> {
 
     /// Assigns goals: once with `initial = true` after the first sensing, then at the end of
     /// every round.
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool);
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool);
 
     /// The path rule of a goal-based method: its agents walk the shortest path to their goal
     /// that this rule picks (docs/model.md §3). Rule SNEW unless the method says otherwise.
@@ -81,7 +81,7 @@ pub trait Method<const CELLS: usize, const AGENTS: usize> {
         &mut self,
         team: &Team<CELLS, AGENTS>,
         agent: AgentId,
-        bfs: &mut Bfs<CELLS>,
+        bfs: &mut Bfs<CELLS, W>,
     ) -> Option<Cell> {
         goal_step(team, agent, bfs, self.path_rule())
     }
@@ -124,10 +124,10 @@ impl StopPolicy {
 
 /// The first step on the `rule` path from `agent` to its goal, on the planning grid where
 /// other agents block (docs/model.md §3).
-pub fn goal_step<const CELLS: usize, const AGENTS: usize>(
+pub fn goal_step<const CELLS: usize, const AGENTS: usize, W: Width>(
     team: &Team<CELLS, AGENTS>,
     agent: AgentId,
-    bfs: &mut Bfs<CELLS>,
+    bfs: &mut Bfs<CELLS, W>,
     rule: PathRule,
 ) -> Option<Cell> {
     let start = team.position(agent);
@@ -366,18 +366,18 @@ macro_rules! dispatch {
     };
 }
 
-impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> Method<CELLS, AGENTS>
+impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng, W: Width> Method<CELLS, AGENTS, W>
     for AnyMethod<CELLS, AGENTS, R>
 {
     fn kind(&self) -> Option<MethodKind> {
-        dispatch!(self, m => Method::<CELLS, AGENTS>::kind(m))
+        dispatch!(self, m => Method::<CELLS, AGENTS, W>::kind(m))
     }
 
     fn begin_round(&mut self, team: &Team<CELLS, AGENTS>) {
-        dispatch!(self, m => m.begin_round(team))
+        dispatch!(self, m => Method::<CELLS, AGENTS, W>::begin_round(m, team))
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
         dispatch!(self, m => m.assign(team, bfs, initial))
     }
 
@@ -385,13 +385,13 @@ impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng> Method<CELLS, A
         &mut self,
         team: &Team<CELLS, AGENTS>,
         agent: AgentId,
-        bfs: &mut Bfs<CELLS>,
+        bfs: &mut Bfs<CELLS, W>,
     ) -> Option<Cell> {
         dispatch!(self, m => m.next_cell(team, agent, bfs))
     }
 
     fn stop_policy(&self) -> StopPolicy {
-        dispatch!(self, m => Method::<CELLS, AGENTS>::stop_policy(m))
+        dispatch!(self, m => Method::<CELLS, AGENTS, W>::stop_policy(m))
     }
 }
 

@@ -8,7 +8,7 @@ use core::ops::Range;
 use crate::grid::Cell;
 use crate::map::KnownMap;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, PathRule};
+use crate::search::{Bfs, Blocking, PathRule, Width};
 use crate::team::Team;
 
 /// Nearest frontier.
@@ -30,9 +30,9 @@ pub(crate) struct Nearest {
 /// distance of a cell that `accept` takes; `bfs` then holds the distances up to it. The same
 /// cells, first and count as scanning every cell of the map in row-major order after a full
 /// search, since every cell at that distance has been reached.
-pub(crate) fn nearest<const CELLS: usize>(
+pub(crate) fn nearest<const CELLS: usize, W: Width>(
     map: &KnownMap<CELLS>,
-    bfs: &mut Bfs<CELLS>,
+    bfs: &mut Bfs<CELLS, W>,
     at: Cell,
     blocking: Blocking,
     accept: impl Fn(Cell) -> bool,
@@ -53,12 +53,12 @@ pub(crate) fn nearest<const CELLS: usize>(
     })
 }
 
-impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Nf {
+impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W> for Nf {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::Nf)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS>, initial: bool) {
+    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }

@@ -46,6 +46,7 @@ use heapless::Vec;
 use crate::grid::{Cell, Dims, Terrain};
 use crate::map::KnownMap;
 use crate::methods::Method;
+use crate::search::Width;
 use crate::sense::AgentId;
 use crate::wire::{
     self, DecodeError, DirtySet, EncodeError, Encoder, MAX_BATCH, Message, Receiver, State,
@@ -248,10 +249,15 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
     // Not inlined: a firmware holds the robot, its link and its inbox in one frame, which
     // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
     #[inline(never)]
-    pub fn receive<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>>(
+    pub fn receive<
+        const CELLS: usize,
+        const AGENTS: usize,
+        M: Method<CELLS, AGENTS, SW>,
+        SW: Width,
+    >(
         &mut self,
         frame: &[u8],
-        robot: &mut Robot<CELLS, AGENTS, M>,
+        robot: &mut Robot<CELLS, AGENTS, M, SW>,
     ) -> Heard {
         let header = match wire::read_frame(frame) {
             Ok(f) => f.header,
