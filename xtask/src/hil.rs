@@ -245,6 +245,13 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
         println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
         for (name, robots) in &rows {
             for x in robots {
+                if x["killed"] == true {
+                    println!(
+                        "| {name} | {} | {} | killed | | | | | | |",
+                        x["robot"], x["turns"]
+                    );
+                    continue;
+                }
                 println!(
                     "| {name} | {} | {} | {:.0} | {} | {:.1} | {} | {} | {} | {} |",
                     x["robot"],
