@@ -9,6 +9,7 @@ use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::exception;
 use cortex_m_semihosting::{debug, hprintln};
 use mazeswarm_core::Method;
+use mazeswarm_core::search::Width;
 
 use crate::suite::{Case, run_case};
 
@@ -79,7 +80,7 @@ pub fn exit(ok: bool) -> ! {
 
 /// Runs every case with a fresh method from `make`, prints one line per case, then the
 /// memory figures, and exits (success only if every case was explored).
-pub fn run_suite<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>>(
+pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
     name: &str,
     field: &str,
     cases: &[Case],
@@ -97,12 +98,12 @@ pub fn run_suite<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENT
     hprintln!("calibration delay_instructions=4000000 ticks={}", t1 - t0);
     let mut ok = true;
     for case in cases {
-        match run_case::<CELLS, AGENTS, M>(case, make(), &mut ticks) {
+        match run_case::<CELLS, AGENTS, S, M>(case, make(), &mut ticks) {
             Ok(o) => {
                 hprintln!(
                     "run binary={} method={} field={} size={} p={} agents={} seed={} rounds={} cost={} stopped={} checksum={:#018x} steps={} ticks={} blinks={}",
                     name,
-                    Method::<CELLS, AGENTS>::name(&make()),
+                    Method::<CELLS, AGENTS, S>::name(&make()),
                     field,
                     case.size,
                     case.p,
@@ -130,7 +131,7 @@ pub fn run_suite<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENT
         name,
         CELLS,
         AGENTS,
-        core::mem::size_of::<mazeswarm_core::Explorer<CELLS, AGENTS, M>>(),
+        core::mem::size_of::<mazeswarm_core::Explorer<CELLS, AGENTS, M, S>>(),
         core::mem::size_of::<mazeswarm_core::Grid<CELLS>>(),
         used,
         total

@@ -6,6 +6,7 @@
 use heapless::Vec;
 use mazeswarm_core::grid::{Cell, Grid};
 use mazeswarm_core::metrics::TraceHash;
+use mazeswarm_core::search::Width;
 use mazeswarm_core::{Config, Explorer, Method, SetupError, Step, StopReason, maze};
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -94,7 +95,7 @@ pub enum CaseError {
 }
 
 /// Runs `case` with `method`, reading `clock` around every agent step.
-pub fn run_case<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>>(
+pub fn run_case<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
     case: &Case,
     method: M,
     clock: &mut dyn FnMut() -> u64,
@@ -121,7 +122,7 @@ pub fn make_world<const CELLS: usize, const AGENTS: usize>(
 
 /// Explores `world` from `starts` through a simulated fleet, one agent step at a time.
 #[inline(never)]
-pub fn explore<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>>(
+pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
     world: &Grid<CELLS>,
     starts: &[Cell],
     method: M,
@@ -143,7 +144,7 @@ pub fn explore<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>
         }
     }
     // Built in place: `idle` is const and `reset` fills it, so the planner is never copied.
-    let mut ex: Explorer<CELLS, AGENTS, M> = Explorer::idle(method);
+    let mut ex: Explorer<CELLS, AGENTS, M, S> = Explorer::idle(method);
     ex.reset(world, starts, Config::default())
         .map_err(CaseError::Setup)?;
     let dims = world.dims();

@@ -12,7 +12,7 @@ use mazeswarm_firmware_example::{board, suite};
 #[cortex_m_rt::entry]
 fn main() -> ! {
     board::print_sizes();
-    board::run_suite::<225, 10, _>("cu_new", "-", &suite::CASES_15, CuNew::default)
+    board::run_suite::<225, 10, u8, _>("cu_new", "-", &suite::CASES_15, CuNew::default)
 }
 
 /// On the host this binary only says where it runs.

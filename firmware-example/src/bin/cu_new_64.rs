@@ -10,7 +10,7 @@ use mazeswarm_firmware_example::{board, suite};
 #[cfg(target_os = "none")]
 #[cortex_m_rt::entry]
 fn main() -> ! {
-    board::run_suite::<4096, 16, _>("cu_new_64", "-", &suite::CASES_63, CuNew::default)
+    board::run_suite::<4096, 16, u16, _>("cu_new_64", "-", &suite::CASES_63, CuNew::default)
 }
 
 /// On the host this binary only says where it runs.

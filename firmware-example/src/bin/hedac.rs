@@ -11,7 +11,7 @@ use mazeswarm_firmware_example::{board, suite};
 #[cfg(target_os = "none")]
 #[cortex_m_rt::entry]
 fn main() -> ! {
-    board::run_suite::<225, 10, _>("hedac", "f32", &suite::CASES_15, || {
+    board::run_suite::<225, 10, u8, _>("hedac", "f32", &suite::CASES_15, || {
         Hedac::<f32, 225>::new(10.0, 100)
     })
 }

@@ -10,7 +10,7 @@ use mazeswarm_firmware_example::{board, suite};
 #[cfg(target_os = "none")]
 #[cortex_m_rt::entry]
 fn main() -> ! {
-    board::run_suite::<225, 10, _>("nf", "-", &suite::CASES_15, || Nf)
+    board::run_suite::<225, 10, u8, _>("nf", "-", &suite::CASES_15, || Nf)
 }
 
 /// On the host this binary only says where it runs.
