@@ -28,6 +28,7 @@ use crate::patch::Patch;
 use crate::search::{Bfs, Width};
 use crate::sense::{AgentId, World, sense};
 use crate::team::Team;
+use crate::util::first_n;
 
 pub use crate::stop::StopReason;
 
@@ -169,10 +170,10 @@ fn state_hash<const CELLS: usize, const AGENTS: usize>(team: &Team<CELLS, AGENTS
             h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
         }
     };
-    for i in 0..team.len() {
-        eat(team.pos[i].0);
-        eat(team.goals[i].0);
-        eat(u16::from(team.is_active(i)));
+    for ((p, g), &a) in team.pos.iter().zip(&team.goals).zip(&team.active) {
+        eat(p.0);
+        eat(g.0);
+        eat(u16::from(a));
     }
     h
 }
@@ -341,7 +342,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
                 let (row, col) = dims.coords(c);
                 return Err(self.fail(SetupError::StartOnWall { agent, row, col }));
             }
-            if let Some(other) = starts[..agent].iter().position(|&p| p == c) {
+            if let Some(other) = starts.iter().take(agent).position(|&p| p == c) {
                 return Err(self.fail(SetupError::SharedStart { agent, other }));
             }
         }
@@ -471,14 +472,15 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
         let mut sensed = Ok(());
         if self.team.is_active(i) {
             // What this robot sensed a round ago and the link delayed reaches the team now.
-            if let (Turn::Plan, Some(p)) = (how, self.pending[i].take()) {
+            let delayed = self.pending.get_mut(i).and_then(Option::take);
+            if let (Turn::Plan, Some(p)) = (how, delayed) {
                 if let Err(e) = sense(&mut self.team.map, world, i, p, range) {
-                    self.pending[i] = Some(p);
+                    self.set_pending(i, Some(p));
                     return Err(e);
                 }
                 self.merged_in_round = true;
             }
-            let from = self.team.pos[i];
+            let from = self.team.position(i);
             let dims = self.team.dims();
             let planned = if self.cycle.yielder == Some(i) {
                 // This agent gives way for one round to break a detected cycle.
@@ -517,18 +519,20 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
             if let Some(to) = moved_to {
                 self.team.map.set_occupied(from, false);
                 self.team.map.set_occupied(to, true);
-                self.team.pos[i] = to;
+                if let Some(p) = self.team.pos.get_mut(i) {
+                    *p = to;
+                }
                 self.cost += 1;
                 self.moved_in_round += 1;
                 step = Step::Moved { agent: i, from, to };
             }
-            let at = self.team.pos[i];
+            let at = self.team.position(i);
             match how {
                 Turn::Plan => {
                     if world.delivered(i) {
                         sensed = sense(&mut self.team.map, world, i, at, range);
                     } else {
-                        self.pending[i] = Some(at);
+                        self.set_pending(i, Some(at));
                     }
                 }
                 Turn::Reported { to, learned, .. } => {
@@ -597,10 +601,13 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
             if self.cycle.see(h) {
                 // The same positions and goals on an unchanged map: the run would repeat
                 // itself for ever. One agent gives way for a round, a different one each time.
-                let active: Vec<AgentId, AGENTS> = self.team.active_agents().collect();
-                if !active.is_empty() {
-                    let k = self.cycle.breaks as usize % active.len();
-                    self.cycle.yielder = Some(active[k]);
+                let active: Vec<AgentId, AGENTS> = first_n(self.team.active_agents());
+                if let Some(&a) = active.get(
+                    (self.cycle.breaks as usize)
+                        .checked_rem(active.len())
+                        .unwrap_or(0),
+                ) {
+                    self.cycle.yielder = Some(a);
                     self.cycle.breaks += 1;
                 }
                 self.cycle.restart(Some(h));
@@ -621,16 +628,27 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
         if !self.team.is_active(agent) {
             return false;
         }
-        self.team.active[agent] = false;
-        self.team.goals[agent] = self.team.pos[agent];
-        self.pending[agent] = None;
+        let at = self.team.position(agent);
+        let team = &mut self.team;
+        if let (Some(a), Some(g)) = (team.active.get_mut(agent), team.goals.get_mut(agent)) {
+            *a = false;
+            *g = at;
+        }
+        self.set_pending(agent, None);
         true
+    }
+
+    /// Sets (or clears) the delayed observation of `agent`.
+    fn set_pending(&mut self, agent: AgentId, p: Option<Cell>) {
+        if let Some(slot) = self.pending.get_mut(agent) {
+            *slot = p;
+        }
     }
 
     /// Unknown cells that no working agent can reach (walls block, agents do not): what no
     /// method could ever explore from here.
     pub fn unreachable_unknown(&mut self) -> usize {
-        let starts: Vec<Cell, AGENTS> = self.team.active_positions().collect();
+        let starts: Vec<Cell, AGENTS> = first_n(self.team.active_positions());
         if starts.is_empty() {
             return self.team.map.unknown_count();
         }
@@ -640,14 +658,14 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
         self.team
             .map
             .unknown_cells()
-            .filter(|c| dist[c.index()] == S::INF)
+            .filter(|c| dist.get(c.index()) == Some(&S::INF))
             .count()
     }
 
     /// True if a working agent can reach an unknown cell (walls block, agents do not): the
     /// search stops at the nearest one.
     fn unknown_reachable(&mut self) -> bool {
-        let starts: Vec<Cell, AGENTS> = self.team.active_positions().collect();
+        let starts: Vec<Cell, AGENTS> = first_n(self.team.active_positions());
         let map = &self.team.map;
         self.bfs
             .run_nearest_multi(map, &starts, crate::search::Blocking::NoAgents, |c| {
@@ -808,17 +826,21 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
     /// or a cell outside the maze.
     pub fn place_agent(&mut self, agent: AgentId, pos: Cell, goal: Cell, active: bool) -> bool {
         let len = self.team.dims().len();
-        if agent >= self.team.len() || pos.index() >= len || goal.index() >= len {
+        if pos.index() >= len || goal.index() >= len {
             return false;
         }
-        self.merged_in_round |= self.team.pos[agent] != pos
-            || self.team.goals[agent] != goal
-            || self.team.active[agent] != active;
-        self.team.pos[agent] = pos;
-        self.team.goals[agent] = goal;
-        self.team.active[agent] = active;
+        let team = &mut self.team;
+        let (Some(p), Some(g), Some(a)) = (
+            team.pos.get_mut(agent),
+            team.goals.get_mut(agent),
+            team.active.get_mut(agent),
+        ) else {
+            return false;
+        };
+        self.merged_in_round |= *p != pos || *g != goal || *a != active;
+        (*p, *g, *a) = (pos, goal, active);
         if !active {
-            self.pending[agent] = None;
+            self.set_pending(agent, None);
         }
         true
     }

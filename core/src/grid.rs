@@ -350,7 +350,10 @@ impl<const CELLS: usize> Grid<CELLS> {
             return false;
         }
         self.dims = dims;
-        self.cells[..dims.len()].fill(Terrain::Wall);
+        self.cells
+            .iter_mut()
+            .take(dims.len())
+            .for_each(|t| *t = Terrain::Wall);
         true
     }
 
@@ -409,11 +412,13 @@ impl<const CELLS: usize> Grid<CELLS> {
         let mut i = 0;
         for line in rows {
             for ch in line.chars() {
-                grid.cells[i] = if ch == '#' {
-                    Terrain::Wall
-                } else {
-                    Terrain::Free
-                };
+                if let Some(t) = grid.cells.get_mut(i) {
+                    *t = if ch == '#' {
+                        Terrain::Wall
+                    } else {
+                        Terrain::Free
+                    };
+                }
                 i += 1;
             }
         }
@@ -446,8 +451,9 @@ impl<const CELLS: usize> Grid<CELLS> {
 
     /// Number of free cells.
     pub fn free_count(&self) -> usize {
-        self.cells[..self.dims.len()]
+        self.cells
             .iter()
+            .take(self.dims.len())
             .filter(|&&t| t == Terrain::Free)
             .count()
     }

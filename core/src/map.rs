@@ -64,11 +64,8 @@ impl<const CELLS: usize> KnownMap<CELLS> {
         self.dims = dims;
         self.unknown_interior = dims.interior_len() as u16;
         self.ring_open = false;
-        self.cells[..dims.len()].fill(0);
-        for c in dims.cells() {
-            if dims.is_ring(c) {
-                self.cells[c.index()] = KNOWN | WALL;
-            }
+        for (c, v) in dims.cells().zip(self.cells.iter_mut()) {
+            *v = if dims.is_ring(c) { KNOWN | WALL } else { 0 };
         }
         true
     }

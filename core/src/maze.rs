@@ -59,7 +59,8 @@ pub fn generate_into<const CELLS: usize, R: Rng + ?Sized>(
     if !grid.reset(dims) {
         return Err(too_large);
     }
-    let (lr, lc) = (rows / 2, cols / 2);
+    // At least 1 each (rows and cols are at least 3): no division by zero below.
+    let (lr, lc) = (rows / 2, (cols / 2).max(1));
     let grid_cell = |i: usize, j: usize| dims.cell(2 * i + 1, 2 * j + 1);
 
     // 2. Depth-first carving; the start is not carved up front.
@@ -69,7 +70,8 @@ pub fn generate_into<const CELLS: usize, R: Rng + ?Sized>(
     while let Some(&top) = stack.last() {
         let (i, j) = (top as usize / lc, top as usize % lc);
         for k in (1..dirs.len()).rev() {
-            dirs.swap(k, below(rng, k as u32 + 1) as usize);
+            // `below` is at most k: `min` only lets the compiler see the index is in range.
+            dirs.swap(k, (below(rng, k as u32 + 1) as usize).min(k));
         }
         let mut pushed = false;
         for d in dirs {
@@ -126,7 +128,11 @@ pub fn generate_into<const CELLS: usize, R: Rng + ?Sized>(
         let mut all_walls = true;
         for (k, d) in Dir::SNEW.into_iter().enumerate() {
             match dims.step(c, d) {
-                Some(n) if !grid.is_free(n) => ns[k] = n,
+                Some(n) if !grid.is_free(n) => {
+                    if let Some(slot) = ns.get_mut(k) {
+                        *slot = n;
+                    }
+                }
                 _ => {
                     all_walls = false;
                     break;

@@ -350,8 +350,8 @@ impl<const N: usize> Decoder<N> {
         let body = n.checked_sub(2).ok_or(SerialError::Framing)?;
         let (data, crc) = frame.split_at(body);
         let got = crc
-            .get(..2)
-            .map(|c| u16::from_le_bytes([c[0], c[1]]))
+            .first_chunk::<2>()
+            .map(|&c| u16::from_le_bytes(c))
             .ok_or(SerialError::Framing)?;
         if CRC16.checksum(data) != got {
             return Err(SerialError::Crc);

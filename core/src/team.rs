@@ -86,6 +86,11 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
         self.pos.get(agent).copied().unwrap_or_default()
     }
 
+    /// Goal of one agent (cell 0 for an agent the team does not have).
+    pub fn goal(&self, agent: AgentId) -> Cell {
+        self.goals.get(agent).copied().unwrap_or_default()
+    }
+
     /// Every agent's goal (for methods without goals: the positions they started from).
     pub fn goals(&self) -> &[Cell] {
         &self.goals
@@ -111,7 +116,7 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
 
     /// Positions of the agents that work.
     pub fn active_positions(&self) -> impl Iterator<Item = Cell> + '_ {
-        self.active_agents().map(|i| self.pos[i])
+        self.active_agents().map(|i| self.position(i))
     }
 
     /// The view range `R`.

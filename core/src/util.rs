@@ -1,6 +1,20 @@
-//! Small helpers on the caller's random source: unbiased bounded integers and unit floats.
+//! Small helpers: on the caller's random source, unbiased bounded integers and unit floats;
+//! and a bounded collect that cannot panic.
 
+use heapless::Vec;
 use rand_core::Rng;
+
+/// The first `N` items of `items` in a `heapless::Vec` (heapless's own `collect` panics on
+/// more; callers pass at most `N`, so none is dropped).
+pub(crate) fn first_n<T, const N: usize>(items: impl IntoIterator<Item = T>) -> Vec<T, N> {
+    let mut out = Vec::new();
+    for x in items {
+        if out.push(x).is_err() {
+            break;
+        }
+    }
+    out
+}
 
 /// A uniform integer in `0..n` (0 when `n` is 0), without modulo bias (Lemire's method).
 pub fn below<R: Rng + ?Sized>(rng: &mut R, n: u32) -> u32 {

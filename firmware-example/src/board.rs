@@ -78,6 +78,27 @@ pub fn exit(ok: bool) -> ! {
     }
 }
 
+/// A probability printed as `{}` prints it (`0.85`, `0.5`, `1`) for values with at most three
+/// decimals, with integer formatting only: `core`'s float formatting would link about 50
+/// panic call sites (`cargo xtask mem` counts them) into a firmware that has no other use
+/// for it.
+struct Decimal(f64);
+
+impl core::fmt::Display for Decimal {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        // Saturating casts: no panic for any value (negative ones print as 0).
+        let milli = (self.0 * 1000.0 + 0.5) as u64;
+        let (int, frac) = (milli / 1000, milli % 1000);
+        write!(f, "{int}")?;
+        match frac {
+            0 => Ok(()),
+            _ if frac % 100 == 0 => write!(f, ".{}", frac / 100),
+            _ if frac % 10 == 0 => write!(f, ".{:02}", frac / 10),
+            _ => write!(f, ".{frac:03}"),
+        }
+    }
+}
+
 /// Runs every case with a fresh method from `make`, prints one line per case, then the
 /// memory figures, and exits (success only if every case was explored).
 pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
@@ -106,7 +127,7 @@ pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CE
                     Method::<CELLS, AGENTS, S>::name(&make()),
                     field,
                     case.size,
-                    case.p,
+                    Decimal(case.p),
                     case.agents,
                     case.seed,
                     o.rounds,
@@ -120,7 +141,19 @@ pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CE
                 ok &= o.stop == mazeswarm_core::StopReason::Explored;
             }
             Err(e) => {
-                hprintln!("error: case {:?}: {:?}", case, e);
+                // Without the error's Debug form: its values would link float formatting.
+                let why = match e {
+                    crate::suite::CaseError::Setup(_) => "the planner refused the setup",
+                    crate::suite::CaseError::Fleet(_) => "the simulated fleet failed",
+                };
+                hprintln!(
+                    "error: case size={} p={} agents={} seed={}: {}",
+                    case.size,
+                    Decimal(case.p),
+                    case.agents,
+                    case.seed,
+                    why
+                );
                 ok = false;
             }
         }

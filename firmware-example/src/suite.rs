@@ -128,7 +128,12 @@ pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELL
     method: M,
     clock: &mut dyn FnMut() -> u64,
 ) -> Result<Outcome, CaseError> {
-    let positions: Vec<Position, AGENTS> = starts.iter().map(|&c| Position::new(c)).collect();
+    let mut positions: Vec<Position, AGENTS> = Vec::new();
+    for &c in starts {
+        // At most AGENTS starts (checked by the setup): the push cannot fail (heapless's
+        // `collect` would panic instead).
+        let _ = positions.push(Position::new(c));
+    }
     let mut fleet: Fleet<SimSensor<'_, CELLS>, SimDrive<'_, CELLS>, SimLed, NoDelay, AGENTS> =
         Fleet::new(SimLed::default(), NoDelay::default(), 0);
     for pos in &positions {

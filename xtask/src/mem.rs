@@ -10,7 +10,7 @@
 //!
 //! A figure above its budget, or above the hard targets (cu_new 15x15 x 10 agents: 4 KiB of
 //! RAM; 64x64 x 16 agents: 32 KiB; the `robot` binary: a planner of at most 2 KiB, 4 KiB of
-//! RAM in all), fails. `--save` rewrites the budget from the figures.
+//! RAM in all; no panic call site in cu_new, nf and cu_new_64), fails. `--save` rewrites the budget from the figures.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -29,6 +29,10 @@ const TARGETS: [(&str, u64); 4] = [
     ("robot.planner", 2048),
     ("robot.ram_total", 4096),
 ];
+
+/// Binaries that must link no panic call site at all (a hard limit of 0, issue 10): the
+/// 15x15 and 64x64 cu_new and nf planners, whose every path answers with a value.
+const PANIC_FREE: [&str; 3] = ["cu_new", "nf", "cu_new_64"];
 
 fn llvm_objdump() -> Result<PathBuf, String> {
     ensure_component("llvm-tools")?;
@@ -250,6 +254,14 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
             None => failures.push(format!("{k} was not measured")),
         }
     }
+    for bin in PANIC_FREE {
+        let k = format!("{bin}.panic_sites");
+        match figures.get(&k) {
+            Some(0) => {}
+            Some(&v) => failures.push(format!("{k} = {v}: this binary must link no panic site")),
+            None => failures.push(format!("{k} was not measured")),
+        }
+    }
     println!();
     for (k, limit) in TARGETS {
         if let Some(&v) = figures.get(k) {
@@ -265,7 +277,7 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
              # Checked with a little slack for flash (0.5%, at least 128 B), stack and RAM (64 B)\n\
              # and panic sites (2): code placement varies slightly with the checkout's path.\n\
              # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new_64.ram_total <= 32768,\n\
-             # robot.planner <= 2048, robot.ram_total <= 4096.\n\
+             # robot.planner <= 2048, robot.ram_total <= 4096; cu_new, nf and cu_new_64 link no panic site.\n\
              # robot.stack is the deepest stack of ten robots in one hardware-in-the-loop run.\n",
         );
         for (k, v) in &figures {

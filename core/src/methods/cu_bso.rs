@@ -10,6 +10,7 @@ use crate::grid::Cell;
 use crate::methods::{Method, MethodKind};
 use crate::search::{Bfs, Blocking, INF, Width};
 use crate::team::Team;
+use crate::util::first_n;
 
 /// Bautin et al.'s minimum-position assignment. Holds the agents-by-cells distance table.
 #[derive(Clone, Debug)]
@@ -108,8 +109,8 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
         // changes nothing for it. P of an agent is 0 where its cost is the cell's smallest;
         // elsewhere it is at least 1, and it is counted (O(A)) only for an agent whose
         // minimum is still above 0, which after the first few cells is rarely any.
-        let mut best: Vec<Best, AGENTS> = (0..n).map(|_| Best::default()).collect();
-        let active: Vec<u16, AGENTS> = team.active_agents().map(|k| k as u16).collect();
+        let mut best: Vec<Best, AGENTS> = first_n((0..n).map(|_| Best::default()));
+        let active: Vec<u16, AGENTS> = first_n(team.active_agents().map(|k| k as u16));
         let mut costs: Vec<u16, AGENTS> = Vec::new();
         for c in team.map().unknown_cells() {
             let j = c.index();

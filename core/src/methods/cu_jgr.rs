@@ -6,7 +6,7 @@
 use core::f64::consts::PI;
 
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, PathRule, Width};
+use crate::search::{Bfs, Blocking, INF, PathRule, Width};
 use crate::sense::unex;
 use crate::team::Team;
 
@@ -51,15 +51,14 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
             let map = team.map();
             bfs.run(map, at, Blocking::Agents, None);
             let dist = bfs.dist();
+            let d = |c: crate::grid::Cell| dist.get(c.index()).map_or(INF, |d| d.wide());
             // The reachable unknown cells, in order of distance (the search's order).
             let reachable = || {
                 bfs.reached(0..bfs.reached_len())
                     .filter(|&c| map.is_unknown(c))
             };
             // The last of them is the farthest.
-            let l_max = reachable()
-                .last()
-                .map(|c| u32::from(dist[c.index()].wide()) + 1);
+            let l_max = reachable().last().map(|c| u32::from(d(c)) + 1);
             let mut goal = at;
             if let Some(l_max) = l_max {
                 // The first cell in row-major order with a score strictly greater than every
@@ -73,7 +72,7 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
                 let max_unex = 8 * u32::from(range);
                 let mut best = -1.0;
                 for a in reachable() {
-                    let l = u32::from(dist[a.index()].wide()) + 1;
+                    let l = u32::from(d(a)) + 1;
                     if score(max_unex, l) < best {
                         break;
                     }

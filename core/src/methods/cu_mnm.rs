@@ -74,18 +74,19 @@ impl<const CELLS: usize, const AGENTS: usize, R: Rng, W: Width> Method<CELLS, AG
         bfs: &mut Bfs<CELLS, W>,
     ) -> Option<Cell> {
         let start = team.position(agent);
-        let goal = team.goals()[agent];
+        let goal = *team.goals().get(agent)?;
         if goal == start {
             return None;
         }
         bfs.run(team.map(), start, Blocking::Agents, Some(goal));
         let dims = team.dims();
         let dist = bfs.dist();
-        if dist[goal.index()].wide() == INF {
+        let at = |c: Cell| dist.get(c.index()).map_or(INF, |d| d.wide());
+        if at(goal) == INF {
             return None;
         }
         let mut cur = goal;
-        while dist[cur.index()].wide() > 1 {
+        while at(cur) > 1 {
             let options = closer_neighbours(&dims, dist, cur);
             cur = *options.get(below(&mut self.rng, options.len() as u32) as usize)?;
         }

@@ -71,13 +71,13 @@ impl CuNew {
         let range = team.view_range();
         let nearest = || bfs.reached(near.level.clone()).filter(|&c| in_r(c));
         // The team's coordinates, once: Manhattan distances without a division per agent.
-        let team_rc: Vec<(u16, u16), AGENTS> = team
-            .active_positions()
-            .map(|p| {
-                let (r, c) = dims.coords(p);
-                (r as u16, c as u16)
-            })
-            .collect();
+        let mut team_rc: Vec<(u16, u16), AGENTS> = Vec::new();
+        for p in team.active_positions() {
+            let (r, c) = dims.coords(p);
+            // At most AGENTS positions: the push cannot fail (heapless's `collect` would
+            // panic instead).
+            let _ = team_rc.push((r as u16, c as u16));
+        }
         let mnm = |k: Cell| -> u32 {
             let (r, c) = dims.coords(k);
             let (r, c) = (r as u16, c as u16);
@@ -118,7 +118,7 @@ impl CuNew {
                 goal = k;
             }
         }
-        debug_assert!(dist[goal.index()].wide() != INF);
+        debug_assert!(dist.get(goal.index()).is_some_and(|d| d.wide() != INF));
         goal
     }
 }
@@ -137,7 +137,7 @@ pub(crate) fn assign_distinct<const CELLS: usize, const AGENTS: usize>(
     let mut reserved: Vec<Cell, AGENTS> = Vec::new();
     if distinct {
         for i in team.active_agents() {
-            let g = team.goals()[i];
+            let g = team.goal(i);
             if team.map().is_unknown(g) && !reserved.contains(&g) {
                 let _ = reserved.push(g);
             }

@@ -144,7 +144,7 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
             let r = u32::from(self.params.radius) + ((dims.rows() + dims.cols()) / 8) as u32;
             let mut crowd = 0u32;
             for j in team.active_agents() {
-                let g = team.goals()[j];
+                let g = team.goal(j);
                 if j != agent && team.map().is_unknown(g) {
                     crowd += r.saturating_sub(dims.manhattan(k, g));
                 }

@@ -131,7 +131,7 @@ pub fn goal_step<const CELLS: usize, const AGENTS: usize, W: Width>(
     rule: PathRule,
 ) -> Option<Cell> {
     let start = team.position(agent);
-    let goal = team.goals()[agent];
+    let goal = *team.goals().get(agent)?;
     if goal == start {
         return None;
     }
