@@ -238,3 +238,27 @@ fn foreign_cells_and_bad_parameters_are_no_panic() {
     let Ok(reason) = ex.run(&mut world);
     assert!(ex.rounds() > 0, "{reason:?}");
 }
+
+/// Agent indices a team does not have are answered, never a panic: the explorer's
+/// `place_agent` and `fail_agent` refuse them, the goal-based step and a robot's own turn
+/// leave them in place, and the team's accessors read them as cell 0.
+#[test]
+fn foreign_agents_are_no_panic() {
+    use mazeswarm_core::methods::goal_step;
+    use mazeswarm_core::search::{Bfs, PathRule};
+    let world = grid("#######\n#.....#\n#.###.#\n#.....#\n#######");
+    let d = world.dims();
+    let starts = [d.cell(1, 1).unwrap(), d.cell(3, 5).unwrap()];
+    let mut ex: Explorer<256, 2, CuNew> =
+        Explorer::new(&world, &starts, CuNew::default(), Config::default()).unwrap();
+    let c = d.cell(1, 2).unwrap();
+    for agent in [2, 3, usize::MAX] {
+        assert!(!ex.place_agent(agent, c, c, true));
+        assert!(!ex.fail_agent(agent));
+        assert_eq!(ex.team().position(agent), d.cell(0, 0).unwrap());
+        assert_eq!(ex.team().goal(agent), d.cell(0, 0).unwrap());
+        let mut bfs = Bfs::<256>::new();
+        assert_eq!(goal_step(ex.team(), agent, &mut bfs, PathRule::Snew), None);
+    }
+    assert_eq!(ex.positions(), &starts);
+}
