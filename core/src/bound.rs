@@ -23,6 +23,14 @@
 //! `min(D, g)`, from the root and the cells already chosen); its first `A + 1` cells are the
 //! pigeonhole set. Everything runs in caller-owned scratch ([`BoundScratch`]) with no
 //! allocation; bad input is an error value.
+#![cfg_attr(
+    not(test),
+    expect(
+        clippy::indexing_slicing,
+        reason = "not converted yet (issue 10): arrays of CELLS entries indexed by cells of \
+                  a Grid<CELLS>, never past CELLS, but not checked site by site; host only"
+    )
+)]
 
 use core::fmt;
 

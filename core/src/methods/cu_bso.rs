@@ -117,7 +117,12 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
             costs.clear();
             for &k in &active {
                 // At most AGENTS entries: the push cannot fail.
-                let _ = costs.push(table[usize::from(k)][j]);
+                let cost = table
+                    .get(usize::from(k))
+                    .and_then(|row| row.get(j))
+                    .copied()
+                    .unwrap_or(INF);
+                let _ = costs.push(cost);
             }
             let Some(&min) = costs.iter().min() else {
                 continue;
@@ -138,7 +143,9 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
             if !team.is_active(i) {
                 continue;
             }
-            let b = &best[i];
+            let Some(b) = best.get(i) else {
+                continue;
+            };
             let goal = if b.count == 1 { b.first } else { b.cheapest };
             if let Some(g) = goal {
                 team.set_goal(i, g);

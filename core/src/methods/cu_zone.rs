@@ -168,7 +168,7 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
         let in_r = |c: Cell| !reserved.contains(&c);
         let mut min: Option<(Cell, f64, usize)> = None;
         for k in team.map().unknown_cells() {
-            let d = dist[k.index()].wide();
+            let d = dist.get(k.index()).map_or(INF, |d| d.wide());
             if d == INF || !in_r(k) {
                 continue;
             }
@@ -189,7 +189,7 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
         let range = team.view_range();
         let nearest = || {
             team.map().unknown_cells().filter(move |&k| {
-                let d = dist[k.index()].wide();
+                let d = dist.get(k.index()).map_or(INF, |d| d.wide());
                 d != INF && in_r(k) && self.effective(team, agent, k, d) == min_e
             })
         };
@@ -240,16 +240,11 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
             return;
         }
         if Self::weight(self.params.territory) > 0.0 && team.active_agents().count() > 1 {
-            for j in 0..team.len().min(AGENTS) {
+            for (j, row) in self.table.iter_mut().enumerate().take(team.len()) {
                 if team.is_active(j) {
-                    bfs.run_into(
-                        team.map(),
-                        team.position(j),
-                        Blocking::NoAgents,
-                        &mut self.table[j],
-                    );
+                    bfs.run_into(team.map(), team.position(j), Blocking::NoAgents, row);
                 } else {
-                    self.table[j].fill(INF);
+                    row.fill(INF);
                 }
             }
         }

@@ -4,6 +4,15 @@
 //! cells are its sources. Each agent then steps to the free or unknown, unoccupied neighbour
 //! (S, N, E, W) with the strictly greatest `u`. The number type of the field is a parameter
 //! ([`FieldNum`]): `f64` as published, `f32`, or 16.16 fixed point for FPU-less cores.
+#![cfg_attr(
+    not(test),
+    expect(
+        clippy::indexing_slicing,
+        reason = "not converted yet (issue 10): the field's arrays of CELLS entries are \
+                  indexed by cells of the team's map, never past CELLS, but not checked site \
+                  by site (the hedac firmware links 9 panic sites)"
+    )
+)]
 
 use core::fmt::Debug;
 

@@ -177,6 +177,10 @@ impl MethodKind {
 
     /// Every method: the paper's seven ([`ALL`](Self::ALL)), then those beyond it
     /// ([`BEYOND`](Self::BEYOND)).
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "evaluated at compile time: an index out of range fails the build"
+    )]
     pub const EVERY: [MethodKind; Self::ALL.len() + Self::BEYOND.len()] = {
         let mut out = [MethodKind::CuNew; Self::ALL.len() + Self::BEYOND.len()];
         let mut i = 0;
