@@ -17,8 +17,17 @@ const A: usize = 16;
 type Ex = Explorer<C, A, AnyMethod<C, A, Xoshiro256PlusPlus>>;
 
 fn world(size: usize, p: f64, agents: usize, seed: u64) -> (Grid<C>, heapless::Vec<Cell, A>) {
+    world_in(size, p, agents, seed)
+}
+
+fn world_in<const CC: usize, const AA: usize>(
+    size: usize,
+    p: f64,
+    agents: usize,
+    seed: u64,
+) -> (Grid<CC>, heapless::Vec<Cell, AA>) {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let g: Grid<C> = maze::generate(size, size, p, &mut rng).unwrap();
+    let g: Grid<CC> = maze::generate(size, size, p, &mut rng).unwrap();
     let mut starts = heapless::Vec::new();
     // Small dense mazes may have fewer free cells than agents.
     maze::place_agents(&g, agents.min(g.free_count()), &mut rng, &mut starts).unwrap();
@@ -26,6 +35,16 @@ fn world(size: usize, p: f64, agents: usize, seed: u64) -> (Grid<C>, heapless::V
 }
 
 fn explorer(kind: MethodKind, g: &Grid<C>, starts: &[Cell], seed: u64) -> Ex {
+    explorer_in(kind, g, starts, seed)
+}
+
+/// An explorer of `kind` at any capacity and search width.
+fn explorer_in<const CC: usize, const AA: usize, S: mazeswarm_core::search::Width>(
+    kind: MethodKind,
+    g: &Grid<CC>,
+    starts: &[Cell],
+    seed: u64,
+) -> Explorer<CC, AA, AnyMethod<CC, AA, Xoshiro256PlusPlus>, S> {
     let m = AnyMethod::new(
         kind,
         &Params::default(),
@@ -157,34 +176,6 @@ proptest! {
 /// Mazes of at most 15x15 (225 cells), for searches kept in bytes.
 const SMALL: usize = 225;
 
-fn small_world(
-    size: usize,
-    p: f64,
-    agents: usize,
-    seed: u64,
-) -> (Grid<SMALL>, heapless::Vec<Cell, 10>) {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let g: Grid<SMALL> = maze::generate(size, size, p, &mut rng).unwrap();
-    let mut starts = heapless::Vec::new();
-    maze::place_agents(&g, agents.min(g.free_count()), &mut rng, &mut starts).unwrap();
-    (g, starts)
-}
-
-fn small_explorer<S: mazeswarm_core::search::Width>(
-    kind: MethodKind,
-    g: &Grid<SMALL>,
-    starts: &[Cell],
-    seed: u64,
-) -> Explorer<SMALL, 10, AnyMethod<SMALL, 10, Xoshiro256PlusPlus>, S> {
-    let m = AnyMethod::new(
-        kind,
-        &Params::default(),
-        Xoshiro256PlusPlus::seed_from_u64(seed),
-    )
-    .unwrap();
-    Explorer::new(g, starts, m, Config::default()).unwrap()
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
 
@@ -200,10 +191,10 @@ proptest! {
         k in 0usize..8,
     ) {
         let kind = MethodKind::EVERY[k];
-        let (g, starts) = small_world(size, p, agents, seed);
+        let (g, starts) = world_in::<SMALL, 10>(size, p, agents, seed);
         let (mut g16, mut g8) = (g.clone(), g);
-        let mut wide = small_explorer::<u16>(kind, &g16, &starts, seed);
-        let mut narrow = small_explorer::<u8>(kind, &g8, &starts, seed);
+        let mut wide = explorer_in::<SMALL, 10, u16>(kind, &g16, &starts, seed);
+        let mut narrow = explorer_in::<SMALL, 10, u8>(kind, &g8, &starts, seed);
         loop {
             let (Ok(a), Ok(b)) = (wide.step_agent(&mut g16), narrow.step_agent(&mut g8));
             prop_assert_eq!(a, b);
