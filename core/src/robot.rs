@@ -139,7 +139,8 @@ enum Phase {
 }
 
 /// One robot's planner: robot `me` of a team of at most `AGENTS` on a maze of at most `CELLS`
-/// cells, with method `M`.
+/// cells, with method `M`, its searches at width `S` (as its replica's, an `Explorer`: `u8`
+/// on maps of at most 255 cells halves the search scratch).
 #[derive(Clone, Debug)]
 pub struct Robot<const CELLS: usize, const AGENTS: usize, M, S: Width = u16> {
     me: AgentId,

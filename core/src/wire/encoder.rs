@@ -5,7 +5,9 @@
 //! (each frame's length is in its header). [`MAX_BATCH`] bytes always suffice, and that
 //! buffer is the only one: a message's cells and its body are written into its far end and
 //! cut into frames in place, front to back (a frame never reaches the part of the body still
-//! to cut), so sending costs a robot no stack buffer of its own.
+//! to cut), so sending costs a robot no stack buffer of its own. The messages built from a
+//! map (updates, finals, catch-up answers and digests) therefore need a buffer of at least
+//! [`MAX_BATCH`] bytes; a shorter one is [`EncodeError::BufferTooSmall`].
 
 use crate::grid::Dims;
 use crate::map::KnownMap;
