@@ -27,6 +27,8 @@
 pub mod link;
 pub mod message;
 
+use core::num::NonZeroUsize;
+
 use heapless::Vec;
 
 pub use crate::patch::Patch;
@@ -185,7 +187,7 @@ impl<W: World> World for Own<'_, W> {
 struct Unknowns {
     top: usize,
     left: usize,
-    side: usize,
+    side: NonZeroUsize,
     bits: u128,
 }
 
@@ -196,7 +198,7 @@ impl Unknowns {
         let mut u = Unknowns {
             top: r.saturating_sub(radius),
             left: c.saturating_sub(radius),
-            side: 2 * radius + 1,
+            side: NonZeroUsize::MIN.saturating_add(2 * radius),
             bits: 0,
         };
         let bits = u
@@ -208,8 +210,10 @@ impl Unknowns {
     }
 
     fn cells(&self, dims: Dims) -> impl Iterator<Item = (usize, Cell)> + '_ {
-        (0..self.side * self.side).filter_map(move |k| {
-            let cell = dims.cell(self.top + k / self.side, self.left + k % self.side)?;
+        let side = self.side;
+        (0..side.get() * side.get()).filter_map(move |k| {
+            // Divisions by a `NonZeroUsize`: no division-by-zero check.
+            let cell = dims.cell(self.top + k / side, self.left + k % side)?;
             Some((k, cell))
         })
     }
