@@ -2,8 +2,8 @@
 //! masks (40 bytes on a Cortex-M) instead of a list of `(Cell, Terrain)` (4 bytes a cell).
 //!
 //! What a robot learns in one turn lies within `MAX_VIEW_RANGE + 1` cells of where it
-//! stood, so a [`Report`](crate::robot::Report) carries it as a patch of
-//! [`Patch::SIDE`]² cells; ten reports in a firmware's inbox take 400 bytes instead of 1,400.
+//! stood, so a [`Report`](crate::robot::Report) carries it as a patch of [`Patch::SIDE`]²
+//! cells: the cells of ten reports in a firmware's inbox take 400 bytes instead of 1,360.
 //! Cells come out in row-major order, as a list sorted by cell would give them.
 //!
 //! ```
