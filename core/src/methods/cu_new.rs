@@ -13,6 +13,7 @@ use crate::methods::{Method, MethodKind};
 use crate::search::{Bfs, Blocking, INF, PathRule, Width, walk_back};
 use crate::sense::{AgentId, unex};
 use crate::team::Team;
+use crate::util::first_n;
 
 /// The paper's lambda.
 pub const DEFAULT_LAMBDA: f64 = 0.2;
@@ -71,13 +72,10 @@ impl CuNew {
         let range = team.view_range();
         let nearest = || bfs.reached(near.level.clone()).filter(|&c| in_r(c));
         // The team's coordinates, once: Manhattan distances without a division per agent.
-        let mut team_rc: Vec<(u16, u16), AGENTS> = Vec::new();
-        for p in team.active_positions() {
+        let team_rc: Vec<(u16, u16), AGENTS> = first_n(team.active_positions().map(|p| {
             let (r, c) = dims.coords(p);
-            // At most AGENTS positions: the push cannot fail (heapless's `collect` would
-            // panic instead).
-            let _ = team_rc.push((r as u16, c as u16));
-        }
+            (r as u16, c as u16)
+        }));
         let mnm = |k: Cell| -> u32 {
             let (r, c) = dims.coords(k);
             let (r, c) = (r as u16, c as u16);

@@ -149,12 +149,15 @@ impl Encoder {
     }
 
     /// Splits `out` into the room for a message's cells or digest entries (the front) and
-    /// for its body (the last [`MAX_BODY`] bytes); `None` if `out` is shorter than a batch.
-    fn rooms(out: &mut [u8]) -> Result<(&mut [u8], &mut [u8]), EncodeError> {
+    /// for its body (the last [`MAX_BODY`] bytes, from the returned index); an error if
+    /// `out` is shorter than a batch.
+    fn rooms(out: &mut [u8]) -> Result<(usize, &mut [u8], &mut [u8]), EncodeError> {
         if out.len() < MAX_BATCH {
             return Err(EncodeError::BufferTooSmall { needed: MAX_BATCH });
         }
-        Ok(out.split_at_mut(out.len() - MAX_BODY))
+        let at = out.len() - MAX_BODY;
+        let (front, body) = out.split_at_mut(at);
+        Ok((at, front, body))
     }
 
     /// An [`Message::Update`]: `state` and as many of `dirty`'s cells as fit in one body,
@@ -212,8 +215,7 @@ impl Encoder {
         check_state(state, map.dims())?;
         let (sizes, end) = delta::measure(map, dirty, MAX_BODY - BODY_RESERVE);
         let (packing, _) = sizes.best();
-        let at = out.len().saturating_sub(MAX_BODY);
-        let (cells, body) = Self::rooms(out)?;
+        let (at, cells, body) = Self::rooms(out)?;
         let d = delta::write(map, dirty, end, packing, cells).ok_or(EncodeError::TooLarge)?;
         let msg = match kind {
             Cells::Update(state) => Message::Update { state, delta: d },
@@ -238,8 +240,7 @@ impl Encoder {
         out: &'o mut [u8],
     ) -> Result<(Frames<'o>, Option<usize>), EncodeError> {
         check_state(Some(state), map.dims())?;
-        let at = out.len().saturating_sub(MAX_BODY);
-        let (room, body) = Self::rooms(out)?;
+        let (at, room, body) = Self::rooms(out)?;
         let entries = room
             .get_mut(..(MAX_BODY - BODY_RESERVE) / ENTRY_LEN * ENTRY_LEN)
             .ok_or(EncodeError::BufferTooSmall { needed: MAX_BATCH })?;
