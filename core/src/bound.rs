@@ -23,14 +23,6 @@
 //! `min(D, g)`, from the root and the cells already chosen); its first `A + 1` cells are the
 //! pigeonhole set. Everything runs in caller-owned scratch ([`BoundScratch`]) with no
 //! allocation; bad input is an error value.
-#![cfg_attr(
-    not(test),
-    expect(
-        clippy::indexing_slicing,
-        reason = "not converted yet (issue 10): arrays of CELLS entries indexed by cells of \
-                  a Grid<CELLS>, never past CELLS, but not checked site by site; host only"
-    )
-)]
 
 use core::fmt;
 
@@ -77,6 +69,26 @@ impl<const CELLS: usize> BoundScratch<CELLS> {
             flags: [0; CELLS],
             terminals: Vec::new(),
             queue: Vec::new(),
+        }
+    }
+
+    /// The flags of cell index `i` (0, no flag, past the capacity).
+    #[inline]
+    fn flag(&self, i: usize) -> u8 {
+        self.flags.get(i).copied().unwrap_or(0)
+    }
+
+    /// The key of cell index `i` ([`INF`] past the capacity).
+    #[inline]
+    fn key_of(&self, i: usize) -> u16 {
+        self.key.get(i).copied().unwrap_or(INF)
+    }
+
+    /// Sets, then clears, flags of cell index `i` (nothing past the capacity).
+    #[inline]
+    fn mark(&mut self, i: usize, set: u8, clear: u8) {
+        if let Some(f) = self.flags.get_mut(i) {
+            *f = (*f & !clear) | set;
         }
     }
 }
@@ -261,7 +273,7 @@ fn grid_bfs<const CELLS: usize>(
     let n = dims.len().min(dist.len());
     // Below u16::MAX cells (a Cell is a u16 index), so this fits.
     let cols = dims.cols() as u16;
-    dist[..n].fill(INF);
+    dist.iter_mut().take(n).for_each(|d| *d = INF);
     queue.clear();
     sources(&mut |s: Cell| {
         if let Some(d) = dist.get_mut(s.index()) {
@@ -318,31 +330,37 @@ fn spanning_tree<const CELLS: usize>(
     s: &mut BoundScratch<CELLS>,
 ) -> u64 {
     let k = k.min(s.terminals.len());
-    for &t in &s.terminals[..k] {
+    for &t in s.terminals.iter().take(k) {
         let i = usize::from(t);
-        s.key[i] = s.dmin[i];
-        s.flags[i] = (s.flags[i] & !IN_TREE) | IN_SET;
+        if let (Some(key), Some(&d), Some(f)) =
+            (s.key.get_mut(i), s.dmin.get(i), s.flags.get_mut(i))
+        {
+            *key = d;
+            *f = (*f & !IN_TREE) | IN_SET;
+        }
     }
     let mut tree = 0u64;
     for _ in 0..k {
         let mut pick: Option<(Cell, u16)> = None;
-        for &t in &s.terminals[..k] {
-            let i = usize::from(t);
-            if s.flags[i] & IN_TREE == 0 && pick.is_none_or(|(_, w)| s.key[i] < w) {
-                pick = Some((Cell(t), s.key[i]));
+        for &t in s.terminals.iter().take(k) {
+            let (i, key) = (usize::from(t), s.key_of(usize::from(t)));
+            if s.flag(i) & IN_TREE == 0 && pick.is_none_or(|(_, w)| key < w) {
+                pick = Some((Cell(t), key));
             }
         }
         let Some((x, w)) = pick else {
             break;
         };
         tree += u64::from(w);
-        s.flags[x.index()] |= IN_TREE;
+        s.mark(x.index(), IN_TREE, 0);
         // Only distances below the largest key left can lower one.
-        let limit = s.terminals[..k]
+        let limit = s
+            .terminals
             .iter()
+            .take(k)
             .map(|&t| usize::from(t))
-            .filter(|&i| s.flags[i] & IN_TREE == 0)
-            .map(|i| s.key[i])
+            .filter(|&i| s.flag(i) & IN_TREE == 0)
+            .map(|i| s.key_of(i))
             .max()
             .unwrap_or(0);
         grid_bfs(grid, &mut s.dist, &mut s.queue, limit, |push| {
@@ -350,8 +368,10 @@ fn spanning_tree<const CELLS: usize>(
         });
         lower_keys(grid, range, s, IN_SET | IN_TREE, IN_SET);
     }
-    for &t in &s.terminals[..k] {
-        s.flags[usize::from(t)] &= !(IN_SET | IN_TREE);
+    for i in 0..k {
+        if let Some(&t) = s.terminals.get(i) {
+            s.mark(usize::from(t), 0, IN_SET | IN_TREE);
+        }
     }
     tree
 }
@@ -384,7 +404,7 @@ pub fn lower_bound<const CELLS: usize>(
         return Err(BoundError::ViewRange);
     }
     for (agent, &c) in starts.iter().enumerate() {
-        if c.index() >= n || !grid.is_free(c) || starts[..agent].contains(&c) {
+        if c.index() >= n || !grid.is_free(c) || starts.iter().take(agent).any(|&p| p == c) {
             return Err(BoundError::BadStart { agent });
         }
     }
@@ -399,12 +419,18 @@ pub fn lower_bound<const CELLS: usize>(
     let mut sight = 0u16;
     for c in dims.cells() {
         let i = c.index();
+        let (Some(flags), Some(dmin), Some(key)) =
+            (s.flags.get_mut(i), s.dmin.get_mut(i), s.key.get_mut(i))
+        else {
+            // Not reached: the map fits the capacity (checked above).
+            continue;
+        };
         if dims.is_ring(c) {
-            s.flags[i] = 0;
-            s.dmin[i] = 0;
+            *flags = 0;
+            *dmin = 0;
             continue;
         }
-        s.flags[i] = if viewpoints(grid, c, range) <= usize::from(range) + 1 {
+        *flags = if viewpoints(grid, c, range) <= usize::from(range) + 1 {
             NEEDED | HARD
         } else {
             NEEDED
@@ -414,8 +440,8 @@ pub fn lower_bound<const CELLS: usize>(
             let (row, col) = dims.coords(c);
             return Err(BoundError::Unexplorable { row, col });
         }
-        s.dmin[i] = d;
-        s.key[i] = d;
+        *dmin = d;
+        *key = d;
         sight = sight.max(d);
     }
 
@@ -428,13 +454,13 @@ pub fn lower_bound<const CELLS: usize>(
         let mut pick: Option<(Cell, u16)> = None;
         for hard_only in [true, false] {
             for c in dims.cells() {
-                let i = c.index();
-                if s.flags[i] & (NEEDED | TERMINAL) == NEEDED
-                    && s.key[i] > 0
-                    && pick.is_none_or(|(_, k)| s.key[i] > k)
-                    && (!hard_only || s.flags[i] & HARD != 0)
+                let (flags, key) = (s.flag(c.index()), s.key_of(c.index()));
+                if flags & (NEEDED | TERMINAL) == NEEDED
+                    && key > 0
+                    && pick.is_none_or(|(_, k)| key > k)
+                    && (!hard_only || flags & HARD != 0)
                 {
-                    pick = Some((c, s.key[i]));
+                    pick = Some((c, key));
                 }
             }
             if pick.is_some() {
@@ -444,7 +470,7 @@ pub fn lower_bound<const CELLS: usize>(
         let Some((x, _)) = pick else {
             break;
         };
-        s.flags[x.index()] |= TERMINAL;
+        s.mark(x.index(), TERMINAL, 0);
         if s.terminals.push(x.0).is_err() {
             break;
         }
@@ -459,16 +485,22 @@ pub fn lower_bound<const CELLS: usize>(
         max_key = dims
             .cells()
             .map(|c| c.index())
-            .filter(|&i| s.flags[i] & (NEEDED | TERMINAL) == NEEDED)
-            .map(|i| s.key[i])
+            .filter(|&i| s.flag(i) & (NEEDED | TERMINAL) == NEEDED)
+            .map(|i| s.key_of(i))
             .max()
             .unwrap_or(0);
         if pigeon_set {
-            let dx = s.dmin[x.index()];
-            for &t in &s.terminals[..s.terminals.len() - 1] {
+            let dmin = |c: Cell| s.dmin.get(c.index()).copied().unwrap_or(INF);
+            let dx = dmin(x);
+            // Every terminal before x (x is the last).
+            for &t in s
+                .terminals
+                .split_last()
+                .map_or(&[][..], |(_, before)| before)
+            {
                 let t = Cell(t);
                 let g = to_viewpoints(grid, t, range, &s.dist);
-                let pair = u32::from(dx.min(s.dmin[t.index()])) + u32::from(g);
+                let pair = u32::from(dx.min(dmin(t))) + u32::from(g);
                 pigeon = pigeon.min(pair);
             }
         }

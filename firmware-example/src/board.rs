@@ -66,6 +66,77 @@ pub fn stack_usage() -> (usize, usize) {
     (start - addr, start - end)
 }
 
+/// The board's [`StackProbe`](crate::suite::StackProbe): paints the free stack again below
+/// the caller's frame, then finds the lowest word no longer painted. Both methods are inlined
+/// into the caller, so the stack pointer they read is the caller's own, the one the planner's
+/// calls start from.
+#[derive(Debug)]
+pub struct PlannerStack {
+    base: usize,
+    /// The whole stack's high-water mark when the probe repainted it (which erases it).
+    used_before: usize,
+}
+
+impl PlannerStack {
+    /// A probe that has not marked yet (its depth is 0).
+    pub const fn new() -> Self {
+        PlannerStack {
+            base: 0,
+            used_before: 0,
+        }
+    }
+}
+
+impl Default for PlannerStack {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl crate::suite::StackProbe for PlannerStack {
+    #[inline(always)]
+    fn mark(&mut self) {
+        unsafe extern "C" {
+            static _stack_end: u32;
+        }
+        let end = (&raw const _stack_end) as usize;
+        self.used_before = stack_usage().0;
+        // With interrupts off, nothing lives below the stack pointer while it is painted.
+        cortex_m::interrupt::free(|_| {
+            let sp = cortex_m::register::msp::read() as usize;
+            let mut addr = end;
+            while addr + 4 <= sp {
+                // SAFETY: `addr` is word-aligned and lies between the linker's `_stack_end`
+                // and the stack pointer: stack memory that no frame uses now, and no
+                // interrupt can until `free` returns.
+                unsafe {
+                    core::ptr::write_volatile(addr as *mut u32, cortex_m_rt::STACK_PAINT_VALUE)
+                };
+                addr += 4;
+            }
+            self.base = sp;
+        });
+    }
+
+    #[inline(always)]
+    fn depth(&mut self) -> usize {
+        unsafe extern "C" {
+            static _stack_end: u32;
+        }
+        let end = (&raw const _stack_end) as usize;
+        let mut addr = end;
+        while addr < self.base {
+            // SAFETY: as in `stack_usage`: word-aligned stack memory, mapped and readable.
+            let v = unsafe { core::ptr::read_volatile(addr as *const u32) };
+            if v != cortex_m_rt::STACK_PAINT_VALUE {
+                break;
+            }
+            addr += 4;
+        }
+        self.base.saturating_sub(addr)
+    }
+}
+
 /// Ends the QEMU run: status 0 if `ok`, 1 otherwise (all semihosting can say).
 pub fn exit(ok: bool) -> ! {
     debug::exit(if ok {
@@ -118,9 +189,15 @@ pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CE
     let t1 = ticks();
     hprintln!("calibration delay_instructions=4000000 ticks={}", t1 - t0);
     let mut ok = true;
+    let (mut planner_stack, mut deepest) = (0, 0);
     for case in cases {
-        match run_case::<CELLS, AGENTS, S, M>(case, make(), &mut ticks) {
+        let mut probe = PlannerStack::new();
+        let outcome = run_case::<CELLS, AGENTS, S, M>(case, make(), &mut ticks, &mut probe);
+        // The probe repainted the stack: keep the high-water mark it erased.
+        deepest = deepest.max(probe.used_before);
+        match outcome {
             Ok(o) => {
+                planner_stack = planner_stack.max(o.planner_stack);
                 hprintln!(
                     "run binary={} method={} field={} size={} p={} agents={} seed={} rounds={} cost={} stopped={} checksum={:#018x} steps={} ticks={} blinks={}",
                     name,
@@ -159,15 +236,17 @@ pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CE
         }
     }
     let (used, total) = stack_usage();
+    let used = used.max(deepest);
     hprintln!(
-        "mem binary={} cells={} agents={} explorer_bytes={} grid_bytes={} stack_used={} stack_total={}",
+        "mem binary={} cells={} agents={} explorer_bytes={} grid_bytes={} stack_used={} stack_total={} planner_stack={}",
         name,
         CELLS,
         AGENTS,
         core::mem::size_of::<mazeswarm_core::Explorer<CELLS, AGENTS, M, S>>(),
         core::mem::size_of::<mazeswarm_core::Grid<CELLS>>(),
         used,
-        total
+        total,
+        planner_stack
     );
     hprintln!("done {}", if ok { "ok" } else { "failed" });
     exit(ok)

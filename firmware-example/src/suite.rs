@@ -83,6 +83,25 @@ pub struct Outcome {
     pub ticks: u64,
     /// Times the status LED was lit (one per move).
     pub blinks: u32,
+    /// Deepest stack below the exploration's own frame while the planner ran (its calls and
+    /// the simulated robots' sensor and drive calls it makes), bytes; 0 if not measured.
+    pub planner_stack: usize,
+}
+
+/// Measures the stack the planner's calls use, apart from the harness around them.
+pub trait StackProbe {
+    /// Marks the stack below the caller's frame as unused.
+    fn mark(&mut self);
+    /// The deepest the stack has been below the marked frame since, bytes.
+    fn depth(&mut self) -> usize;
+}
+
+/// No measurement (on the host).
+impl StackProbe for () {
+    fn mark(&mut self) {}
+    fn depth(&mut self) -> usize {
+        0
+    }
 }
 
 /// Why a case could not be run.
@@ -99,11 +118,12 @@ pub fn run_case<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CEL
     case: &Case,
     method: M,
     clock: &mut dyn FnMut() -> u64,
+    probe: &mut impl StackProbe,
 ) -> Result<Outcome, CaseError> {
     let mut world: Grid<CELLS> = Grid::empty();
     let mut starts: Vec<Cell, AGENTS> = Vec::new();
     make_world(case, &mut world, &mut starts)?;
-    explore(&world, &starts, method, clock)
+    explore(&world, &starts, method, clock, probe)
 }
 
 /// The maze and the starts of a case, as `mazeswarm run` makes them: one
@@ -120,13 +140,15 @@ pub fn make_world<const CELLS: usize, const AGENTS: usize>(
     maze::place_agents(world, case.agents, &mut rng, starts).map_err(CaseError::Setup)
 }
 
-/// Explores `world` from `starts` through a simulated fleet, one agent step at a time.
+/// Explores `world` from `starts` through a simulated fleet, one agent step at a time;
+/// `probe` measures the stack of every planner call made from this frame.
 #[inline(never)]
 pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
     world: &Grid<CELLS>,
     starts: &[Cell],
     method: M,
     clock: &mut dyn FnMut() -> u64,
+    probe: &mut impl StackProbe,
 ) -> Result<Outcome, CaseError> {
     let mut positions: Vec<Position, AGENTS> = Vec::new();
     for &c in starts {
@@ -150,6 +172,7 @@ pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELL
     }
     // Built in place: `idle` is const and `reset` fills it, so the planner is never copied.
     let mut ex: Explorer<CELLS, AGENTS, M, S> = Explorer::idle(method);
+    probe.mark();
     ex.reset(world, starts, Config::default())
         .map_err(CaseError::Setup)?;
     let dims = world.dims();
@@ -182,5 +205,6 @@ pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELL
         steps,
         ticks,
         blinks: fleet.moves(),
+        planner_stack: probe.depth(),
     })
 }

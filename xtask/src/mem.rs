@@ -22,17 +22,19 @@ use crate::util::{Failures, ensure_component, output};
 
 const BUDGET: &str = "firmware-example/mem-budget.txt";
 
-/// The hard targets: static RAM plus measured stack, and the robot planner's `size_of`, bytes.
-const TARGETS: [(&str, u64); 4] = [
+/// The hard targets: static RAM plus measured stack, the planner's part of it (its `size_of`
+/// plus the deepest stack of its calls) and the robot planner's `size_of`, bytes.
+const TARGETS: [(&str, u64); 5] = [
     ("cu_new.ram_total", 4096),
+    ("cu_new.planner_ram", 2048),
     ("cu_new_64.ram_total", 32 * 1024),
     ("robot.planner", 2048),
     ("robot.ram_total", 4096),
 ];
 
 /// Binaries that must link no panic call site at all (a hard limit of 0, issue 10): the
-/// 15x15 and 64x64 cu_new and nf planners, whose every path answers with a value.
-const PANIC_FREE: [&str; 3] = ["cu_new", "nf", "cu_new_64"];
+/// 15x15 and 64x64 cu_new, nf and HEDAC planners, whose every path answers with a value.
+const PANIC_FREE: [&str; 4] = ["cu_new", "nf", "hedac", "cu_new_64"];
 
 fn llvm_objdump() -> Result<PathBuf, String> {
     ensure_component("llvm-tools")?;
@@ -82,7 +84,10 @@ fn panic_sites(objdump: &Path, elf_path: &Path) -> Result<usize, String> {
 fn slack(key: &str, budget: u64) -> u64 {
     if key.ends_with(".flash") {
         (budget / 200).max(128)
-    } else if key.ends_with(".stack") || key.ends_with(".ram_total") {
+    } else if [".stack", ".ram_total", ".planner_stack", ".planner_ram"]
+        .iter()
+        .any(|s| key.ends_with(s))
+    {
         64
     } else if key.ends_with(".panic_sites") {
         2
@@ -117,9 +122,9 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
     let mut figures: BTreeMap<String, u64> = BTreeMap::new();
     let mut size_lines = Vec::new();
     println!(
-        "\n| binary | flash (text + rodata + data) | static RAM (data + bss) | stack high-water | RAM total | planner (size_of) | panic sites | allocator |"
+        "\n| binary | flash (text + rodata + data) | static RAM (data + bss) | stack high-water | RAM total | planner (size_of) | planner's calls (stack) | planner part | panic sites | allocator |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|");
     for bin in BINARIES {
         let path = dir.join(bin);
         let bytes = match std::fs::read(&path) {
@@ -172,11 +177,13 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
         let num = |k: &str| m.get(k).and_then(|v| v.parse::<u64>().ok()).unwrap_or(0);
         let stack = num("stack_used");
         let explorer = num("explorer_bytes");
+        let calls = num("planner_stack");
         println!(
-            "| {bin} ({} cells, {} agents) | {flash} | {ram} | {stack} | **{}** | {explorer} | {} | {} |",
+            "| {bin} ({} cells, {} agents) | {flash} | {ram} | {stack} | **{}** | {explorer} | {calls} | **{}** | {} | {} |",
             num("cells"),
             num("agents"),
             ram + stack,
+            explorer + calls,
             panics.map_or("?".to_owned(), |p| p.to_string()),
             if allocator.is_empty() {
                 "none"
@@ -190,6 +197,8 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
         figures.insert(format!("{bin}.stack"), stack);
         figures.insert(format!("{bin}.ram_total"), ram + stack);
         figures.insert(format!("{bin}.explorer"), explorer);
+        figures.insert(format!("{bin}.planner_stack"), calls);
+        figures.insert(format!("{bin}.planner_ram"), explorer + calls);
         if let Some(p) = panics {
             figures.insert(format!("{bin}.panic_sites"), p as u64);
         }
@@ -198,7 +207,7 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
         Ok(fig) => {
             let g = |k: &str| fig.get(k).copied().unwrap_or(0);
             println!(
-                "| robot (225 cells, 10 robots; its own planner, link and inbox, served over UART0) | {} | {} | {} | **{}** | {} (+ link {}, inbox {}) | {} | none |",
+                "| robot (225 cells, 10 robots; its own planner, link and inbox, served over UART0) | {} | {} | {} | **{}** | {} (+ link {}, inbox {}) | | | {} | none |",
                 g("robot.flash"),
                 g("robot.static_ram"),
                 g("robot.stack"),
@@ -276,8 +285,10 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
              # Rewritten from the measured figures by `cargo xtask mem --save`; bytes.\n\
              # Checked with a little slack for flash (0.5%, at least 128 B), stack and RAM (64 B)\n\
              # and panic sites (2): code placement varies slightly with the checkout's path.\n\
-             # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new_64.ram_total <= 32768,\n\
-             # robot.planner <= 2048, robot.ram_total <= 4096; cu_new, nf and cu_new_64 link no panic site.\n\
+             # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new.planner_ram <= 2048,\n\
+             # cu_new_64.ram_total <= 32768, robot.planner <= 2048, robot.ram_total <= 4096;\n\
+             # cu_new, nf, hedac and cu_new_64 link no panic site.\n\
+             # planner_ram is the planner's part of RAM: its size_of plus the deepest stack of its calls.\n\
              # robot.stack is the deepest stack of ten robots in one hardware-in-the-loop run.\n",
         );
         for (k, v) in &figures {

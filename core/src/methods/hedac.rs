@@ -4,15 +4,6 @@
 //! cells are its sources. Each agent then steps to the free or unknown, unoccupied neighbour
 //! (S, N, E, W) with the strictly greatest `u`. The number type of the field is a parameter
 //! ([`FieldNum`]): `f64` as published, `f32`, or 16.16 fixed point for FPU-less cores.
-#![cfg_attr(
-    not(test),
-    expect(
-        clippy::indexing_slicing,
-        reason = "not converted yet (issue 10): the field's arrays of CELLS entries are \
-                  indexed by cells of the team's map, never past CELLS, but not checked site \
-                  by site (the hedac firmware links 9 panic sites)"
-    )
-)]
 
 use core::fmt::Debug;
 
@@ -162,27 +153,26 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
         let n = dims.len();
         let (rows, cols) = (dims.rows(), dims.cols());
         let s = T::from_f64(map.known_count() as f64);
-        for c in dims.cells() {
-            let i = c.index();
-            self.open[i] = map.is_passable(c, true);
-            self.source[i] = if map.is_unknown(c) { s } else { T::ZERO };
+        for ((c, open), source) in dims
+            .cells()
+            .zip(self.open.iter_mut())
+            .zip(self.source.iter_mut())
+        {
+            *open = map.is_passable(c, true);
+            *source = if map.is_unknown(c) { s } else { T::ZERO };
         }
         let open = &self.open;
         let is_open = |i: usize| open.get(i).copied().unwrap_or(false);
-        for r in 0..rows {
-            for c in 0..cols {
-                let i = r * cols + c;
-                let open_neighbours = usize::from(r + 1 < rows && is_open(i + cols))
-                    + usize::from(r > 0 && is_open(i.wrapping_sub(cols)))
-                    + usize::from(c + 1 < cols && is_open(i + 1))
-                    + usize::from(c > 0 && is_open(i.wrapping_sub(1)));
-                if let Some(d) = self.den.get_mut(i) {
-                    *d = T::from_f64(open_neighbours as f64 + self.alpha);
-                }
-            }
+        for (i, d) in self.den.iter_mut().take(n).enumerate() {
+            let (r, c) = (i / cols, i % cols);
+            let open_neighbours = usize::from(r + 1 < rows && is_open(i + cols))
+                + usize::from(r > 0 && is_open(i.wrapping_sub(cols)))
+                + usize::from(c + 1 < cols && is_open(i + 1))
+                + usize::from(c > 0 && is_open(i.wrapping_sub(1)));
+            *d = T::from_f64(open_neighbours as f64 + self.alpha);
         }
-        self.a[..n].fill(T::ZERO);
-        self.b[..n].fill(T::ZERO);
+        self.a.iter_mut().take(n).for_each(|v| *v = T::ZERO);
+        self.b.iter_mut().take(n).for_each(|v| *v = T::ZERO);
         self.u_in_a = true;
         if rows < 3 || cols < 3 {
             return;
@@ -191,9 +181,9 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
         while it < self.iterations {
             let last = it + 1 == self.iterations;
             let (src, dst) = if self.u_in_a {
-                (&self.a[..n], &mut self.b[..n])
+                (&self.a, &mut self.b)
             } else {
-                (&self.b[..n], &mut self.a[..n])
+                (&self.b, &mut self.a)
             };
             let changed = sweep(
                 src,
@@ -237,26 +227,56 @@ fn sweep<T: FieldNum>(
     last: bool,
 ) -> bool {
     let mut changed = false;
-    for r in 1..rows - 1 {
-        let base = r * cols;
-        let up = &src[base - cols..base];
-        let mid = &src[base..base + cols];
-        let down = &src[base + cols..base + 2 * cols];
-        let out = &mut dst[base..base + cols];
-        let s = &source[base..base + cols];
-        let d = &den[base..base + cols];
-        let o = &open[base..base + cols];
-        for c in 1..cols - 1 {
+    if cols < 3 {
+        return changed;
+    }
+    // Row r of the interior reads rows r - 1, r and r + 1 of `src`: three row iterators, one
+    // and two rows apart. `chunks_exact` and the zips stop at the shortest slice, so no
+    // index can leave any of them.
+    let src_rows = src.chunks_exact(cols).take(rows);
+    let below = src_rows.clone().skip(2);
+    let out_rows = dst.chunks_exact_mut(cols).skip(1);
+    let opens = open.chunks_exact(cols).skip(1);
+    for (((((up, mid), down), out), (s, d)), o) in src_rows
+        .clone()
+        .zip(src_rows.skip(1))
+        .zip(below)
+        .zip(out_rows)
+        .zip(
+            source
+                .chunks_exact(cols)
+                .skip(1)
+                .zip(den.chunks_exact(cols).skip(1)),
+        )
+        .zip(opens)
+    {
+        // Columns 1..cols - 1: `mid.windows(3)` is (west, here, east).
+        let cells = mid
+            .windows(3)
+            .zip(tail(up).iter().zip(tail(down)))
+            .zip(tail(s).iter().zip(tail(d)))
+            .zip(tail(o))
+            .zip(out.get_mut(1..).unwrap_or_default());
+        for ((((west_here_east, (&north, &south)), (&source, &den)), &open), out) in cells {
+            let &[west, here, east] = west_here_east else {
+                continue;
+            };
             // Branch-free, as before: every cell's arithmetic, the blocked ones' dropped.
-            let sum = mid[c - 1].add(mid[c + 1]).add(up[c]).add(down[c]);
-            let u = sum.add(s[c]).div(d[c]);
-            let keep = last || o[c];
+            let sum = west.add(east).add(north).add(south);
+            let u = sum.add(source).div(den);
+            let keep = last || open;
             let v = if keep { u } else { T::ZERO };
-            changed |= v != mid[c];
-            out[c] = v;
+            changed |= v != here;
+            *out = v;
         }
     }
     changed
+}
+
+/// `v` without its first entry.
+#[inline(always)]
+fn tail<T>(v: &[T]) -> &[T] {
+    v.get(1..).unwrap_or_default()
 }
 
 impl<T: FieldNum, const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
@@ -294,7 +314,7 @@ impl<T: FieldNum, const CELLS: usize, const AGENTS: usize, W: Width> Method<CELL
             if !map.is_passable(y, true) {
                 continue;
             }
-            let v = u[y.index()];
+            let Some(&v) = u.get(y.index()) else { continue };
             if best.is_none_or(|(_, b)| v > b) {
                 best = Some((y, v));
             }
