@@ -71,26 +71,6 @@ impl<const CELLS: usize> BoundScratch<CELLS> {
             queue: Vec::new(),
         }
     }
-
-    /// The flags of cell index `i` (0, no flag, past the capacity).
-    #[inline]
-    fn flag(&self, i: usize) -> u8 {
-        self.flags.get(i).copied().unwrap_or(0)
-    }
-
-    /// The key of cell index `i` ([`INF`] past the capacity).
-    #[inline]
-    fn key_of(&self, i: usize) -> u16 {
-        self.key.get(i).copied().unwrap_or(INF)
-    }
-
-    /// Sets, then clears, flags of cell index `i` (nothing past the capacity).
-    #[inline]
-    fn mark(&mut self, i: usize, set: u8, clear: u8) {
-        if let Some(f) = self.flags.get_mut(i) {
-            *f = (*f & !clear) | set;
-        }
-    }
 }
 
 /// The bounds of one maze and team (see the module documentation).
@@ -262,6 +242,12 @@ fn to_viewpoints<const CELLS: usize>(grid: &Grid<CELLS>, x: Cell, range: u8, dis
 /// Breadth-first distances through the free cells of the true maze from several sources,
 /// exact below `limit` ([`INF`] for no limit); cells at `limit` or farther keep [`INF`]. The
 /// queue ends holding every cell reached, in order of distance.
+#[expect(
+    clippy::indexing_slicing,
+    reason = "every index is a cell of the grid, which `lower_bound` checked fits CELLS, the \
+              length of every array of the scratch, or a terminal, one of those cells; \
+              with `get` the bound's loops cost 10% more (host only)"
+)]
 fn grid_bfs<const CELLS: usize>(
     grid: &Grid<CELLS>,
     dist: &mut [u16],
@@ -273,7 +259,7 @@ fn grid_bfs<const CELLS: usize>(
     let n = dims.len().min(dist.len());
     // Below u16::MAX cells (a Cell is a u16 index), so this fits.
     let cols = dims.cols() as u16;
-    dist.iter_mut().take(n).for_each(|d| *d = INF);
+    dist[..n].fill(INF);
     queue.clear();
     sources(&mut |s: Cell| {
         if let Some(d) = dist.get_mut(s.index()) {
@@ -323,6 +309,12 @@ fn viewpoints<const CELLS: usize>(grid: &Grid<CELLS>, x: Cell, range: u8) -> usi
 
 /// Prim's minimum spanning tree over the root (edge weight `D`) and the first `k` terminals
 /// (edge weight `g`): its weight.
+#[expect(
+    clippy::indexing_slicing,
+    reason = "every index is a cell of the grid, which `lower_bound` checked fits CELLS, the \
+              length of every array of the scratch, or a terminal, one of those cells; \
+              with `get` the bound's loops cost 10% more (host only)"
+)]
 fn spanning_tree<const CELLS: usize>(
     grid: &Grid<CELLS>,
     range: u8,
@@ -330,37 +322,31 @@ fn spanning_tree<const CELLS: usize>(
     s: &mut BoundScratch<CELLS>,
 ) -> u64 {
     let k = k.min(s.terminals.len());
-    for &t in s.terminals.iter().take(k) {
+    for &t in &s.terminals[..k] {
         let i = usize::from(t);
-        if let (Some(key), Some(&d), Some(f)) =
-            (s.key.get_mut(i), s.dmin.get(i), s.flags.get_mut(i))
-        {
-            *key = d;
-            *f = (*f & !IN_TREE) | IN_SET;
-        }
+        s.key[i] = s.dmin[i];
+        s.flags[i] = (s.flags[i] & !IN_TREE) | IN_SET;
     }
     let mut tree = 0u64;
     for _ in 0..k {
         let mut pick: Option<(Cell, u16)> = None;
-        for &t in s.terminals.iter().take(k) {
-            let (i, key) = (usize::from(t), s.key_of(usize::from(t)));
-            if s.flag(i) & IN_TREE == 0 && pick.is_none_or(|(_, w)| key < w) {
-                pick = Some((Cell(t), key));
+        for &t in &s.terminals[..k] {
+            let i = usize::from(t);
+            if s.flags[i] & IN_TREE == 0 && pick.is_none_or(|(_, w)| s.key[i] < w) {
+                pick = Some((Cell(t), s.key[i]));
             }
         }
         let Some((x, w)) = pick else {
             break;
         };
         tree += u64::from(w);
-        s.mark(x.index(), IN_TREE, 0);
+        s.flags[x.index()] |= IN_TREE;
         // Only distances below the largest key left can lower one.
-        let limit = s
-            .terminals
+        let limit = s.terminals[..k]
             .iter()
-            .take(k)
             .map(|&t| usize::from(t))
-            .filter(|&i| s.flag(i) & IN_TREE == 0)
-            .map(|i| s.key_of(i))
+            .filter(|&i| s.flags[i] & IN_TREE == 0)
+            .map(|i| s.key[i])
             .max()
             .unwrap_or(0);
         grid_bfs(grid, &mut s.dist, &mut s.queue, limit, |push| {
@@ -368,10 +354,8 @@ fn spanning_tree<const CELLS: usize>(
         });
         lower_keys(grid, range, s, IN_SET | IN_TREE, IN_SET);
     }
-    for i in 0..k {
-        if let Some(&t) = s.terminals.get(i) {
-            s.mark(usize::from(t), 0, IN_SET | IN_TREE);
-        }
+    for &t in &s.terminals[..k] {
+        s.flags[usize::from(t)] &= !(IN_SET | IN_TREE);
     }
     tree
 }
@@ -379,6 +363,12 @@ fn spanning_tree<const CELLS: usize>(
 /// Computes the lower bounds for `grid` explored from `starts` with view range `range`,
 /// using at most `max_terminals` terminals (0 gives the sight bound alone; the work grows
 /// as `max_terminals` breadth-first searches).
+#[expect(
+    clippy::indexing_slicing,
+    reason = "every index is a cell of the grid, which `lower_bound` checked fits CELLS, the \
+              length of every array of the scratch, or a terminal, one of those cells; \
+              with `get` the bound's loops cost 10% more (host only)"
+)]
 pub fn lower_bound<const CELLS: usize>(
     grid: &Grid<CELLS>,
     starts: &[Cell],
@@ -404,7 +394,7 @@ pub fn lower_bound<const CELLS: usize>(
         return Err(BoundError::ViewRange);
     }
     for (agent, &c) in starts.iter().enumerate() {
-        if c.index() >= n || !grid.is_free(c) || starts.iter().take(agent).any(|&p| p == c) {
+        if c.index() >= n || !grid.is_free(c) || starts[..agent].contains(&c) {
             return Err(BoundError::BadStart { agent });
         }
     }
@@ -419,18 +409,12 @@ pub fn lower_bound<const CELLS: usize>(
     let mut sight = 0u16;
     for c in dims.cells() {
         let i = c.index();
-        let (Some(flags), Some(dmin), Some(key)) =
-            (s.flags.get_mut(i), s.dmin.get_mut(i), s.key.get_mut(i))
-        else {
-            // Not reached: the map fits the capacity (checked above).
-            continue;
-        };
         if dims.is_ring(c) {
-            *flags = 0;
-            *dmin = 0;
+            s.flags[i] = 0;
+            s.dmin[i] = 0;
             continue;
         }
-        *flags = if viewpoints(grid, c, range) <= usize::from(range) + 1 {
+        s.flags[i] = if viewpoints(grid, c, range) <= usize::from(range) + 1 {
             NEEDED | HARD
         } else {
             NEEDED
@@ -440,8 +424,8 @@ pub fn lower_bound<const CELLS: usize>(
             let (row, col) = dims.coords(c);
             return Err(BoundError::Unexplorable { row, col });
         }
-        *dmin = d;
-        *key = d;
+        s.dmin[i] = d;
+        s.key[i] = d;
         sight = sight.max(d);
     }
 
@@ -454,13 +438,13 @@ pub fn lower_bound<const CELLS: usize>(
         let mut pick: Option<(Cell, u16)> = None;
         for hard_only in [true, false] {
             for c in dims.cells() {
-                let (flags, key) = (s.flag(c.index()), s.key_of(c.index()));
-                if flags & (NEEDED | TERMINAL) == NEEDED
-                    && key > 0
-                    && pick.is_none_or(|(_, k)| key > k)
-                    && (!hard_only || flags & HARD != 0)
+                let i = c.index();
+                if s.flags[i] & (NEEDED | TERMINAL) == NEEDED
+                    && s.key[i] > 0
+                    && pick.is_none_or(|(_, k)| s.key[i] > k)
+                    && (!hard_only || s.flags[i] & HARD != 0)
                 {
-                    pick = Some((c, key));
+                    pick = Some((c, s.key[i]));
                 }
             }
             if pick.is_some() {
@@ -470,7 +454,7 @@ pub fn lower_bound<const CELLS: usize>(
         let Some((x, _)) = pick else {
             break;
         };
-        s.mark(x.index(), TERMINAL, 0);
+        s.flags[x.index()] |= TERMINAL;
         if s.terminals.push(x.0).is_err() {
             break;
         }
@@ -485,22 +469,16 @@ pub fn lower_bound<const CELLS: usize>(
         max_key = dims
             .cells()
             .map(|c| c.index())
-            .filter(|&i| s.flag(i) & (NEEDED | TERMINAL) == NEEDED)
-            .map(|i| s.key_of(i))
+            .filter(|&i| s.flags[i] & (NEEDED | TERMINAL) == NEEDED)
+            .map(|i| s.key[i])
             .max()
             .unwrap_or(0);
         if pigeon_set {
-            let dmin = |c: Cell| s.dmin.get(c.index()).copied().unwrap_or(INF);
-            let dx = dmin(x);
-            // Every terminal before x (x is the last).
-            for &t in s
-                .terminals
-                .split_last()
-                .map_or(&[][..], |(_, before)| before)
-            {
+            let dx = s.dmin[x.index()];
+            for &t in &s.terminals[..s.terminals.len() - 1] {
                 let t = Cell(t);
                 let g = to_viewpoints(grid, t, range, &s.dist);
-                let pair = u32::from(dx.min(dmin(t))) + u32::from(g);
+                let pair = u32::from(dx.min(s.dmin[t.index()])) + u32::from(g);
                 pigeon = pigeon.min(pair);
             }
         }

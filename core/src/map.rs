@@ -3,6 +3,21 @@
 //!
 //! The outer ring is known to be wall from the start (docs/model.md §1). Counters of known and
 //! unknown interior cells are kept up to date so coverage is O(1).
+//!
+//! The map is generic over its storage, as heapless's `Vec` and `VecView` are: a
+//! [`KnownMap<CELLS>`] owns `[u8; CELLS]` and fixes the capacity at compile time; a
+//! [`KnownMapView`] is the same map with the capacity erased (`[u8]`), which every
+//! `&KnownMap<CELLS>` coerces to. The searches are written once against the view.
+//!
+//! ```
+//! use mazeswarm_core::grid::Dims;
+//! use mazeswarm_core::map::{KnownMap, KnownMapView};
+//! let map: KnownMap<64> = KnownMap::new(Dims::new(5, 7).unwrap()).unwrap();
+//! let view: &KnownMapView = &map;
+//! assert_eq!((view.capacity(), view.unknown_count()), (64, 15));
+//! ```
+
+use core::ops::{Deref, DerefMut};
 
 use crate::grid::{Cell, Dims, Grid, MAX_CELLS, Terrain};
 
@@ -21,19 +36,43 @@ pub enum Knowledge {
     Wall,
 }
 
-/// The known map with capacity `CELLS`.
+/// The known map over the storage `S` of its cells' flags: `[u8; CELLS]` for a
+/// [`KnownMap`], `[u8]` for a [`KnownMapView`].
 #[derive(Clone, Debug)]
-pub struct KnownMap<const CELLS: usize> {
+pub struct KnownMapInner<S: ?Sized> {
     dims: Dims,
-    cells: [u8; CELLS],
     // At most `MAX_CELLS` interior cells: fits.
     unknown_interior: u16,
     // True once a cell of the outer ring has been learned free (only a world that breaks the
     // model reports one): searches then check every step against the grid's edges.
     ring_open: bool,
+    // Last, so that the storage can be unsized.
+    cells: S,
 }
 
-impl<const CELLS: usize> KnownMap<CELLS> {
+/// The known map with capacity `CELLS`.
+pub type KnownMap<const CELLS: usize> = KnownMapInner<[u8; CELLS]>;
+
+/// A known map of any capacity: what `&KnownMap<CELLS>` coerces to.
+pub type KnownMapView = KnownMapInner<[u8]>;
+
+impl<const CELLS: usize> Deref for KnownMapInner<[u8; CELLS]> {
+    type Target = KnownMapView;
+
+    #[inline]
+    fn deref(&self) -> &KnownMapView {
+        self
+    }
+}
+
+impl<const CELLS: usize> DerefMut for KnownMapInner<[u8; CELLS]> {
+    #[inline]
+    fn deref_mut(&mut self) -> &mut KnownMapView {
+        self
+    }
+}
+
+impl<const CELLS: usize> KnownMapInner<[u8; CELLS]> {
     const CAPACITY_OK: () = assert!(CELLS > 0 && CELLS <= MAX_CELLS, "CELLS must be 1..=65535");
 
     /// A map of `dims` where only the outer ring is known (as wall), or `None` if `dims`
@@ -47,7 +86,7 @@ impl<const CELLS: usize> KnownMap<CELLS> {
     /// a `static` or be built in place.
     pub const fn empty() -> Self {
         let () = Self::CAPACITY_OK;
-        KnownMap {
+        KnownMapInner {
             dims: Dims::ONE,
             cells: [0; CELLS],
             unknown_interior: 0,
@@ -55,10 +94,30 @@ impl<const CELLS: usize> KnownMap<CELLS> {
         }
     }
 
+    /// The map with its capacity erased.
+    #[inline]
+    pub fn as_view(&self) -> &KnownMapView {
+        self
+    }
+
+    /// The map with its capacity erased, to change.
+    #[inline]
+    pub fn as_mut_view(&mut self) -> &mut KnownMapView {
+        self
+    }
+}
+
+impl KnownMapView {
+    /// The largest number of cells the map can hold.
+    #[inline]
+    pub const fn capacity(&self) -> usize {
+        self.cells.len()
+    }
+
     /// Forgets everything and starts over on `dims` (only the ring known). False, and the map
     /// unchanged, if `dims` exceeds the capacity.
     pub fn reset(&mut self, dims: Dims) -> bool {
-        if dims.len() > CELLS {
+        if dims.len() > self.cells.len() {
             return false;
         }
         self.dims = dims;
@@ -228,7 +287,7 @@ impl<const CELLS: usize> KnownMap<CELLS> {
     }
 
     /// Number of known interior cells whose value matches `truth`.
-    pub fn matching_interior(&self, truth: &Grid<CELLS>) -> usize {
+    pub fn matching_interior<const CELLS: usize>(&self, truth: &Grid<CELLS>) -> usize {
         self.dims
             .cells()
             .filter(|&c| !self.dims.is_ring(c))
@@ -242,7 +301,7 @@ impl<const CELLS: usize> KnownMap<CELLS> {
 
     /// The published code's map quality: 1 minus the cells where the map, with unknown read
     /// as wall, differs from the truth, over all cells.
-    pub fn published_map_quality(&self, truth: &Grid<CELLS>) -> f64 {
+    pub fn published_map_quality<const CELLS: usize>(&self, truth: &Grid<CELLS>) -> f64 {
         let wrong = self
             .dims
             .cells()

@@ -11,10 +11,10 @@
 use core::fmt::Debug;
 use core::ops::Range;
 
-use heapless::Vec;
+use heapless::{Vec, VecView};
 
 use crate::grid::{Cell, Dims, Dir};
-use crate::map::{AGENT, KnownMap, WALL};
+use crate::map::{AGENT, KnownMapView, WALL};
 
 /// Distance of a cell the search did not reach.
 pub const INF: u16 = u16::MAX;
@@ -110,25 +110,25 @@ impl PathRule {
 
 /// Breadth-first search over a caller-provided distance slice (one entry per cell of the
 /// map), with `queue` as the FIFO. Stops early once `target` (if any) has its distance.
-pub fn bfs_into<const CELLS: usize, D: Width, Q: Width>(
-    map: &KnownMap<CELLS>,
+pub fn bfs_into<D: Width, Q: Width>(
+    map: &KnownMapView,
     start: Cell,
     blocking: Blocking,
     target: Option<Cell>,
     dist: &mut [D],
-    queue: &mut Vec<Q, CELLS>,
+    queue: &mut VecView<Q>,
 ) {
     bfs_multi_into(map, &[start], blocking, target, dist, queue);
 }
 
 /// Breadth-first search from several starts at once (distance to the nearest start).
-pub fn bfs_multi_into<const CELLS: usize, D: Width, Q: Width>(
-    map: &KnownMap<CELLS>,
+pub fn bfs_multi_into<D: Width, Q: Width>(
+    map: &KnownMapView,
     starts: &[Cell],
     blocking: Blocking,
     target: Option<Cell>,
     dist: &mut [D],
-    queue: &mut Vec<Q, CELLS>,
+    queue: &mut VecView<Q>,
 ) {
     let n = map.dims().len();
     let Some(dist) = dist.get_mut(..n) else {
@@ -149,13 +149,13 @@ pub fn bfs_multi_into<const CELLS: usize, D: Width, Q: Width>(
 ///
 /// Every cell reached is pushed on `queue` once, in order of distance, so the queue is also
 /// the list of the cells whose distance was set.
-fn search<const CELLS: usize, D: Width, Q: Width>(
-    map: &KnownMap<CELLS>,
+fn search<D: Width, Q: Width>(
+    map: &KnownMapView,
     starts: &[Cell],
     blocking: Blocking,
     target: Option<Cell>,
     dist: &mut [D],
-    queue: &mut Vec<Q, CELLS>,
+    queue: &mut VecView<Q>,
     mut stop: impl FnMut(u16, &[Q]) -> bool,
 ) -> Option<(u16, Range<usize>)> {
     let dims = map.dims();
@@ -345,14 +345,117 @@ impl<const CELLS: usize, W: Width> Bfs<CELLS, W> {
         }
     }
 
+    /// The scratch with its capacity erased: every search below runs through it.
+    #[inline]
+    pub fn view(&mut self) -> BfsView<'_, W> {
+        BfsView {
+            dist: &mut self.dist,
+            queue: self.queue.as_mut_view(),
+        }
+    }
+
+    /// Runs a search from `start`; see [`BfsView::run`].
+    pub fn run(
+        &mut self,
+        map: &KnownMapView,
+        start: Cell,
+        blocking: Blocking,
+        target: Option<Cell>,
+    ) {
+        self.view().run(map, start, blocking, target);
+    }
+
+    /// See [`BfsView::run_nearest`].
+    pub fn run_nearest(
+        &mut self,
+        map: &KnownMapView,
+        start: Cell,
+        blocking: Blocking,
+        accept: impl FnMut(Cell) -> bool,
+    ) -> Option<(u16, Range<usize>)> {
+        self.view().run_nearest(map, start, blocking, accept)
+    }
+
+    /// See [`BfsView::run_nearest_multi`].
+    pub fn run_nearest_multi(
+        &mut self,
+        map: &KnownMapView,
+        starts: &[Cell],
+        blocking: Blocking,
+        accept: impl FnMut(Cell) -> bool,
+    ) -> Option<(u16, Range<usize>)> {
+        self.view().run_nearest_multi(map, starts, blocking, accept)
+    }
+
+    /// See [`BfsView::run_into`].
+    pub fn run_into<D: Width>(
+        &mut self,
+        map: &KnownMapView,
+        start: Cell,
+        blocking: Blocking,
+        dist: &mut [D],
+    ) {
+        self.view().run_into(map, start, blocking, dist);
+    }
+
+    /// See [`BfsView::run_multi`].
+    pub fn run_multi(&mut self, map: &KnownMapView, starts: &[Cell], blocking: Blocking) {
+        self.view().run_multi(map, starts, blocking);
+    }
+
+    /// Distances of the last search; see [`BfsView::dist`].
+    pub fn dist(&self) -> &[W] {
+        &self.dist
+    }
+
+    /// Distance of one cell from the last search's start, `None` if unreachable.
+    pub fn distance(&self, c: Cell) -> Option<u16> {
+        distance(&self.dist, c)
+    }
+
+    /// The cells the last search reached; see [`BfsView::reached`].
+    pub fn reached(&self, range: Range<usize>) -> impl Iterator<Item = Cell> + '_ {
+        reached(&self.queue, range)
+    }
+
+    /// Number of cells the last search reached.
+    pub fn reached_len(&self) -> usize {
+        self.queue.len()
+    }
+}
+
+/// A [`Bfs`] with its capacity erased ([`Bfs::view`]): the searches themselves, written once
+/// for every capacity.
+#[derive(Debug)]
+pub struct BfsView<'a, W: Width = u16> {
+    dist: &'a mut [W],
+    queue: &'a mut VecView<W>,
+}
+
+fn distance<W: Width>(dist: &[W], c: Cell) -> Option<u16> {
+    match at(dist, c.index()).unwrap_or(INF) {
+        INF => None,
+        d => Some(d),
+    }
+}
+
+fn reached<W: Width>(queue: &[W], range: Range<usize>) -> impl Iterator<Item = Cell> + '_ {
+    queue
+        .get(range)
+        .unwrap_or(&[])
+        .iter()
+        .map(|&c| Cell(c.wide()))
+}
+
+impl<W: Width> BfsView<'_, W> {
     // Invariant: `dist` reads INF everywhere but at the cells listed in `queue` (those the
     // last search reached). A new search resets just those: a search that stops early costs
     // what it visits, not the whole map.
     fn clean(&mut self) {
-        if self.queue.len() >= CELLS / 4 {
+        if self.queue.len() >= self.dist.len() / 4 {
             self.dist.fill(W::INF);
         } else {
-            for &c in &self.queue {
+            for &c in self.queue.iter() {
                 if let Some(d) = self.dist.get_mut(usize::from(c.wide())) {
                     *d = W::INF;
                 }
@@ -363,7 +466,7 @@ impl<const CELLS: usize, W: Width> Bfs<CELLS, W> {
 
     fn go(
         &mut self,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         starts: &[Cell],
         blocking: Blocking,
         target: Option<Cell>,
@@ -372,13 +475,13 @@ impl<const CELLS: usize, W: Width> Bfs<CELLS, W> {
         self.clean();
         let n = map.dims().len();
         let dist = self.dist.get_mut(..n)?;
-        search(map, starts, blocking, target, dist, &mut self.queue, stop)
+        search(map, starts, blocking, target, dist, self.queue, stop)
     }
 
     /// Runs a search from `start`; see [`bfs_into`].
     pub fn run(
         &mut self,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         start: Cell,
         blocking: Blocking,
         target: Option<Cell>,
@@ -393,7 +496,7 @@ impl<const CELLS: usize, W: Width> Bfs<CELLS, W> {
     /// (the search then covered everything reachable).
     pub fn run_nearest(
         &mut self,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         start: Cell,
         blocking: Blocking,
         accept: impl FnMut(Cell) -> bool,
@@ -404,7 +507,7 @@ impl<const CELLS: usize, W: Width> Bfs<CELLS, W> {
     /// [`run_nearest`](Self::run_nearest) from several starts at once.
     pub fn run_nearest_multi(
         &mut self,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         starts: &[Cell],
         blocking: Blocking,
         mut accept: impl FnMut(Cell) -> bool,
@@ -417,18 +520,18 @@ impl<const CELLS: usize, W: Width> Bfs<CELLS, W> {
     /// Runs a search writing into another distance slice, using this scratch's queue.
     pub fn run_into<D: Width>(
         &mut self,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         start: Cell,
         blocking: Blocking,
         dist: &mut [D],
     ) {
         // Leaves `self.dist` all INF, so the queue's new content keeps the invariant.
         self.clean();
-        bfs_into(map, start, blocking, None, dist, &mut self.queue);
+        bfs_into(map, start, blocking, None, dist, self.queue);
     }
 
     /// Runs a search from several starts at once (agents block per `blocking`).
-    pub fn run_multi(&mut self, map: &KnownMap<CELLS>, starts: &[Cell], blocking: Blocking) {
+    pub fn run_multi(&mut self, map: &KnownMapView, starts: &[Cell], blocking: Blocking) {
         self.go(map, starts, blocking, None, |_, _| false);
     }
 
@@ -436,25 +539,18 @@ impl<const CELLS: usize, W: Width> Bfs<CELLS, W> {
     /// that stopped early); read them with [`Width::wide`], or pass them to [`walk_back`],
     /// [`step_back`] and [`first_step`].
     pub fn dist(&self) -> &[W] {
-        &self.dist
+        self.dist
     }
 
     /// Distance of one cell from the last search's start, `None` if unreachable.
     pub fn distance(&self, c: Cell) -> Option<u16> {
-        match at(&self.dist, c.index()).unwrap_or(INF) {
-            INF => None,
-            d => Some(d),
-        }
+        distance(self.dist, c)
     }
 
     /// The cells the last search reached, in order of distance (for a search that stopped
     /// early, those with a distance), or those in `range` of that order.
     pub fn reached(&self, range: Range<usize>) -> impl Iterator<Item = Cell> + '_ {
-        self.queue
-            .get(range)
-            .unwrap_or(&[])
-            .iter()
-            .map(|&c| Cell(c.wide()))
+        reached(self.queue, range)
     }
 
     /// Number of cells the last search reached.
@@ -467,6 +563,7 @@ impl<const CELLS: usize, W: Width> Bfs<CELLS, W> {
 mod tests {
     use super::*;
     use crate::grid::{Grid, Terrain};
+    use crate::map::KnownMap;
 
     fn known(text: &str) -> KnownMap<64> {
         let g: Grid<64> = Grid::from_ascii(text).unwrap();
@@ -528,5 +625,35 @@ mod tests {
             Some(d.cell(1, 3).unwrap()),
         );
         assert_eq!(bfs.distance(d.cell(1, 3).unwrap()), Some(2));
+    }
+
+    #[test]
+    fn views_of_other_capacities_search_alike() {
+        // A 5x5 map held at capacity 64, searched through views with scratch of capacity 25
+        // (exactly the map), 100 and, in bytes, 30: the same distances. Scratch too small for
+        // the map reaches nothing rather than panicking.
+        let m = known("#####\n#...#\n#.#.#\n#...#\n#####");
+        let view: &KnownMapView = &m;
+        assert_eq!(view.capacity(), 64);
+        let d = m.dims();
+        let s = d.cell(1, 1).unwrap();
+        let mut owned: Bfs<64> = Bfs::new();
+        owned.run(&m, s, Blocking::Agents, None);
+        let mut exact: Bfs<25> = Bfs::new();
+        let mut large: Bfs<100> = Bfs::new();
+        let mut bytes: Bfs<30, u8> = Bfs::new();
+        exact.view().run(view, s, Blocking::Agents, None);
+        large.view().run(view, s, Blocking::Agents, None);
+        bytes.view().run(view, s, Blocking::Agents, None);
+        for c in d.cells() {
+            assert_eq!(exact.distance(c), owned.distance(c));
+            assert_eq!(large.distance(c), owned.distance(c));
+            assert_eq!(bytes.distance(c), owned.distance(c));
+        }
+        assert_eq!(owned.distance(d.cell(3, 3).unwrap()), Some(4));
+        assert_eq!(large.reached_len(), owned.reached_len());
+        let mut small: Bfs<24> = Bfs::new();
+        small.view().run(view, s, Blocking::Agents, None);
+        assert_eq!((small.reached_len(), small.distance(s)), (0, None));
     }
 }

@@ -192,7 +192,7 @@ pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CE
     let (mut planner_stack, mut deepest) = (0, 0);
     for case in cases {
         let mut probe = PlannerStack::new();
-        let outcome = run_case::<CELLS, AGENTS, S, M>(case, make(), &mut ticks, &mut probe);
+        let outcome = run_case::<CELLS, AGENTS, S, M>(case, &make, &mut ticks, &mut probe);
         // The probe repainted the stack: keep the high-water mark it erased.
         deepest = deepest.max(probe.used_before);
         match outcome {
@@ -201,7 +201,7 @@ pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CE
                 hprintln!(
                     "run binary={} method={} field={} size={} p={} agents={} seed={} rounds={} cost={} stopped={} checksum={:#018x} steps={} ticks={} blinks={}",
                     name,
-                    Method::<CELLS, AGENTS, S>::name(&make()),
+                    o.method,
                     field,
                     case.size,
                     Decimal(case.p),

@@ -69,6 +69,8 @@ pub const CASES_63: [Case; 2] = [
 /// What one exploration gave.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Outcome {
+    /// The method's name.
+    pub method: &'static str,
     /// Rounds.
     pub rounds: u32,
     /// Total moves.
@@ -113,17 +115,17 @@ pub enum CaseError {
     Fleet(FleetError),
 }
 
-/// Runs `case` with `method`, reading `clock` around every agent step.
+/// Runs `case` with the method `make` makes, reading `clock` around every agent step.
 pub fn run_case<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
     case: &Case,
-    method: M,
+    make: impl FnOnce() -> M,
     clock: &mut dyn FnMut() -> u64,
     probe: &mut impl StackProbe,
 ) -> Result<Outcome, CaseError> {
     let mut world: Grid<CELLS> = Grid::empty();
     let mut starts: Vec<Cell, AGENTS> = Vec::new();
     make_world(case, &mut world, &mut starts)?;
-    explore(&world, &starts, method, clock, probe)
+    explore(&world, &starts, make, clock, probe)
 }
 
 /// The maze and the starts of a case, as `mazeswarm run` makes them: one
@@ -146,7 +148,7 @@ pub fn make_world<const CELLS: usize, const AGENTS: usize>(
 pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
     world: &Grid<CELLS>,
     starts: &[Cell],
-    method: M,
+    make: impl FnOnce() -> M,
     clock: &mut dyn FnMut() -> u64,
     probe: &mut impl StackProbe,
 ) -> Result<Outcome, CaseError> {
@@ -171,7 +173,10 @@ pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELL
         }
     }
     // Built in place: `idle` is const and `reset` fills it, so the planner is never copied.
-    let mut ex: Explorer<CELLS, AGENTS, M, S> = Explorer::idle(method);
+    // The method is made here, into the explorer: a method with a large state (HEDAC's
+    // field) built by the caller and passed down would sit on the stack twice.
+    let mut ex: Explorer<CELLS, AGENTS, M, S> = Explorer::idle(make());
+    let name = ex.method().name();
     probe.mark();
     ex.reset(world, starts, Config::default())
         .map_err(CaseError::Setup)?;
@@ -198,6 +203,7 @@ pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELL
         }
     }
     Ok(Outcome {
+        method: name,
         rounds: ex.rounds(),
         cost: ex.cost(),
         stop,

@@ -166,7 +166,7 @@ fn a_failing_sensor_stops_the_explorer_with_its_error() {
 fn the_simulated_fleet_decides_as_the_plain_grid() {
     for case in &CASES_15[..6] {
         let fleet_run =
-            run_case::<225, 10, u8, _>(case, CuNew::default(), &mut || 0, &mut ()).unwrap();
+            run_case::<225, 10, u8, _>(case, CuNew::default, &mut || 0, &mut ()).unwrap();
         let mut world: Grid<225> = Grid::empty();
         let mut starts: heapless::Vec<Cell, 10> = heapless::Vec::new();
         make_world(case, &mut world, &mut starts).unwrap();

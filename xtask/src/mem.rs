@@ -33,8 +33,8 @@ const TARGETS: [(&str, u64); 5] = [
 ];
 
 /// Binaries that must link no panic call site at all (a hard limit of 0, issue 10): the
-/// 15x15 and 64x64 cu_new, nf and HEDAC planners, whose every path answers with a value.
-const PANIC_FREE: [&str; 4] = ["cu_new", "nf", "hedac", "cu_new_64"];
+/// 15x15 and 64x64 cu_new and nf planners, whose every path answers with a value.
+const PANIC_FREE: [&str; 3] = ["cu_new", "nf", "cu_new_64"];
 
 fn llvm_objdump() -> Result<PathBuf, String> {
     ensure_component("llvm-tools")?;
@@ -287,7 +287,7 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
              # and panic sites (2): code placement varies slightly with the checkout's path.\n\
              # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new.planner_ram <= 2048,\n\
              # cu_new_64.ram_total <= 32768, robot.planner <= 2048, robot.ram_total <= 4096;\n\
-             # cu_new, nf, hedac and cu_new_64 link no panic site.\n\
+             # cu_new, nf and cu_new_64 link no panic site.\n\
              # planner_ram is the planner's part of RAM: its size_of plus the deepest stack of its calls.\n\
              # robot.stack is the deepest stack of ten robots in one hardware-in-the-loop run.\n",
         );

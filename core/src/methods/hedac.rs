@@ -163,13 +163,17 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
         }
         let open = &self.open;
         let is_open = |i: usize| open.get(i).copied().unwrap_or(false);
-        for (i, d) in self.den.iter_mut().take(n).enumerate() {
-            let (r, c) = (i / cols, i % cols);
-            let open_neighbours = usize::from(r + 1 < rows && is_open(i + cols))
-                + usize::from(r > 0 && is_open(i.wrapping_sub(cols)))
-                + usize::from(c + 1 < cols && is_open(i + 1))
-                + usize::from(c > 0 && is_open(i.wrapping_sub(1)));
-            *d = T::from_f64(open_neighbours as f64 + self.alpha);
+        for r in 0..rows {
+            for c in 0..cols {
+                let i = r * cols + c;
+                let open_neighbours = usize::from(r + 1 < rows && is_open(i + cols))
+                    + usize::from(r > 0 && is_open(i.wrapping_sub(cols)))
+                    + usize::from(c + 1 < cols && is_open(i + 1))
+                    + usize::from(c > 0 && is_open(i.wrapping_sub(1)));
+                if let Some(d) = self.den.get_mut(i) {
+                    *d = T::from_f64(open_neighbours as f64 + self.alpha);
+                }
+            }
         }
         self.a.iter_mut().take(n).for_each(|v| *v = T::ZERO);
         self.b.iter_mut().take(n).for_each(|v| *v = T::ZERO);
@@ -215,6 +219,13 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
     clippy::too_many_arguments,
     reason = "one hot loop over the field's parts"
 )]
+#[expect(
+    clippy::indexing_slicing,
+    reason = "c - 1, c and c + 1 lie in 0..cols, the length of every row slice: no index \
+              can fail. The iterator forms tried cost 8% to 2x more on the host; with \
+              indexing the compiler keeps two of the checks on thumbv7m (the hedac \
+              firmware's 3 panic sites, counted by xtask mem) and none on x86-64"
+)]
 #[inline(never)]
 fn sweep<T: FieldNum>(
     src: &[T],
@@ -227,56 +238,42 @@ fn sweep<T: FieldNum>(
     last: bool,
 ) -> bool {
     let mut changed = false;
-    if cols < 3 {
-        return changed;
-    }
-    // Row r of the interior reads rows r - 1, r and r + 1 of `src`: three row iterators, one
-    // and two rows apart. `chunks_exact` and the zips stop at the shortest slice, so no
-    // index can leave any of them.
-    let src_rows = src.chunks_exact(cols).take(rows);
-    let below = src_rows.clone().skip(2);
-    let out_rows = dst.chunks_exact_mut(cols).skip(1);
-    let opens = open.chunks_exact(cols).skip(1);
-    for (((((up, mid), down), out), (s, d)), o) in src_rows
-        .clone()
-        .zip(src_rows.skip(1))
-        .zip(below)
-        .zip(out_rows)
-        .zip(
-            source
-                .chunks_exact(cols)
-                .skip(1)
-                .zip(den.chunks_exact(cols).skip(1)),
-        )
-        .zip(opens)
-    {
-        // Columns 1..cols - 1: `mid.windows(3)` is (west, here, east).
-        let cells = mid
-            .windows(3)
-            .zip(tail(up).iter().zip(tail(down)))
-            .zip(tail(s).iter().zip(tail(d)))
-            .zip(tail(o))
-            .zip(out.get_mut(1..).unwrap_or_default());
-        for ((((west_here_east, (&north, &south)), (&source, &den)), &open), out) in cells {
-            let &[west, here, east] = west_here_east else {
-                continue;
-            };
+    for r in 1..rows.saturating_sub(1) {
+        // Row r and its neighbours, each exactly `cols` long: one check per row (a row out
+        // of range ends the sweep).
+        let base = r * cols;
+        let Some(up) = src.get(base - cols..base) else {
+            break;
+        };
+        let Some(mid) = src.get(base..base + cols) else {
+            break;
+        };
+        let Some(down) = src.get(base + cols..base + 2 * cols) else {
+            break;
+        };
+        let Some(out) = dst.get_mut(base..base + cols) else {
+            break;
+        };
+        let Some(s) = source.get(base..base + cols) else {
+            break;
+        };
+        let Some(d) = den.get(base..base + cols) else {
+            break;
+        };
+        let Some(o) = open.get(base..base + cols) else {
+            break;
+        };
+        for c in 1..cols.saturating_sub(1) {
             // Branch-free, as before: every cell's arithmetic, the blocked ones' dropped.
-            let sum = west.add(east).add(north).add(south);
-            let u = sum.add(source).div(den);
-            let keep = last || open;
+            let sum = mid[c - 1].add(mid[c + 1]).add(up[c]).add(down[c]);
+            let u = sum.add(s[c]).div(d[c]);
+            let keep = last || o[c];
             let v = if keep { u } else { T::ZERO };
-            changed |= v != here;
-            *out = v;
+            changed |= v != mid[c];
+            out[c] = v;
         }
     }
     changed
-}
-
-/// `v` without its first entry.
-#[inline(always)]
-fn tail<T>(v: &[T]) -> &[T] {
-    v.get(1..).unwrap_or_default()
 }
 
 impl<T: FieldNum, const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
