@@ -9,13 +9,16 @@
 //! reached along the planning grid's shortest path; an agent whose goal cannot be reached
 //! stays, and the stop rules of the explorer end the run.
 //!
+//! A method plans on views, with the map's capacity erased: a [`TeamView`] of up to `AGENTS`
+//! agents and a [`BfsView`] of search scratch, so one implementation serves every map size.
 //! `Team::from_picture` builds a team state from a picture, to test a rule by hand.
 //!
 //! Run it with `cargo run -p mazeswarm-core --example custom_method`.
 
 use heapless::Vec;
 use mazeswarm_core::methods::{CuNew, Method};
-use mazeswarm_core::search::{Bfs, PathRule};
+use mazeswarm_core::search::{Bfs, BfsView, PathRule};
+use mazeswarm_core::team::TeamView;
 use mazeswarm_core::{Cell, Config, Explorer, Grid, Metrics, Team, maze};
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -24,12 +27,12 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 #[derive(Clone, Copy, Debug, Default)]
 struct Manhattan;
 
-impl<const CELLS: usize, const AGENTS: usize> Method<CELLS, AGENTS> for Manhattan {
+impl<const AGENTS: usize> Method<AGENTS> for Manhattan {
     fn name(&self) -> &'static str {
         "manhattan"
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, _bfs: &mut Bfs<CELLS>, initial: bool) {
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, _bfs: &mut BfsView<'_>, initial: bool) {
         let dims = team.dims();
         let distinct = team.map().unknown_count() >= team.active_agents().count();
         let mut taken: Vec<Cell, AGENTS> = Vec::new();
@@ -66,8 +69,8 @@ fn main() {
     // and 2 away, so the first in row-major order, (1, 1), wins.
     let mut team: Team<64, 2> =
         Team::from_picture("#######\n#?.0.?#\n#######", 1).expect("a valid picture");
-    let mut bfs = Bfs::new();
-    Method::<64, 2>::assign(&mut Manhattan, &mut team, &mut bfs, true);
+    let mut bfs: Bfs<64> = Bfs::new();
+    Manhattan.assign(&mut team, &mut bfs.view(), true);
     let goal = team.dims().coords(team.goals()[0]);
     println!("by hand: goal of agent 0 is {goal:?}");
     assert_eq!(goal, (1, 1));

@@ -203,7 +203,7 @@ pub struct Explorer<const CELLS: usize, const AGENTS: usize, M, S: Width = u16> 
     stop: Option<StopReason>,
 }
 
-impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Width>
+impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     Explorer<CELLS, AGENTS, M, S>
 {
     const CAPACITY_OK: () = assert!(AGENTS > 0, "AGENTS must be at least 1");
@@ -405,7 +405,8 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
         if self.begun {
             return;
         }
-        self.method.assign(&mut self.team, &mut self.bfs, true);
+        self.method
+            .assign(&mut self.team, &mut self.bfs.view(), true);
         self.begun = true;
     }
 
@@ -489,10 +490,10 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
                 None
             } else {
                 match how {
-                    Turn::Plan => self.method.next_cell(&self.team, i, &mut self.bfs),
+                    Turn::Plan => self.method.next_cell(&self.team, i, &mut self.bfs.view()),
                     Turn::Reported { replan, .. } => {
                         if replan {
-                            let _ = self.method.next_cell(&self.team, i, &mut self.bfs);
+                            let _ = self.method.next_cell(&self.team, i, &mut self.bfs.view());
                         }
                         None
                     }
@@ -577,7 +578,8 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Wi
     fn end_round(&mut self) {
         self.next_agent = 0;
         self.in_round = false;
-        self.method.assign(&mut self.team, &mut self.bfs, false);
+        self.method
+            .assign(&mut self.team, &mut self.bfs.view(), false);
         let unknown = self.team.map.unknown_count();
         let learned = unknown < self.unknown_before;
         if learned {

@@ -13,6 +13,11 @@
 //! target. Bad input is an error value; nothing panics and every run ends (a round limit
 //! backs up the stop rules).
 //!
+//! The known map and the search scratch also come as views with the capacity erased, as
+//! heapless's `VecView` is to `Vec<T, N>`: a `&KnownMap<CELLS>` coerces to a
+//! [`KnownMapView`], and [`Bfs::view`](search::Bfs::view) gives a
+//! [`BfsView`](search::BfsView). The searches are written once against them.
+//!
 //! ```
 //! use mazeswarm_core::{Config, Explorer, StopReason, maze, methods::CuNew};
 //! use rand_core::SeedableRng;
@@ -61,7 +66,7 @@ pub mod wire;
 pub use error::SetupError;
 pub use explorer::{Config, Explorer, Step, StopReason};
 pub use grid::{Cell, Dims, Dir, Grid, Terrain};
-pub use map::{Knowledge, KnownMap};
+pub use map::{Knowledge, KnownMap, KnownMapView};
 pub use methods::{AnyMethod, Method, MethodKind, Params};
 pub use metrics::Metrics;
 pub use sense::{AgentId, World};

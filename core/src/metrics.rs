@@ -25,7 +25,7 @@ pub struct Metrics {
 
 impl Metrics {
     /// Reads the metrics of `ex` on the true maze `truth`.
-    pub fn of<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS>>(
+    pub fn of<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS>>(
         ex: &Explorer<CELLS, AGENTS, M>,
         truth: &Grid<CELLS>,
     ) -> Self {

@@ -38,7 +38,7 @@ pub use message::{MAX_LEARNED, MAX_VIEW_RANGE, Report};
 use crate::error::SetupError;
 use crate::explorer::{Config, Explorer, Step, StopReason};
 use crate::grid::{Cell, Dims, Dir, Terrain};
-use crate::map::{Knowledge, KnownMap};
+use crate::map::{Knowledge, KnownMap, KnownMapView};
 use crate::methods::Method;
 use crate::search::Width;
 use crate::sense::{AgentId, World};
@@ -192,7 +192,7 @@ struct Unknowns {
 }
 
 impl Unknowns {
-    fn around<const CELLS: usize>(map: &KnownMap<CELLS>, at: Cell, radius: usize) -> Self {
+    fn around(map: &KnownMapView, at: Cell, radius: usize) -> Self {
         let dims = map.dims();
         let (r, c) = dims.coords(at);
         let mut u = Unknowns {
@@ -218,7 +218,7 @@ impl Unknowns {
         })
     }
 
-    fn learned<const CELLS: usize>(&self, map: &KnownMap<CELLS>) -> Patch {
+    fn learned(&self, map: &KnownMapView) -> Patch {
         let mut out = Patch::at(map.dims(), self.top, self.left);
         for (k, cell) in self.cells(map.dims()) {
             if self.bits & (1 << k) == 0 {
@@ -236,7 +236,7 @@ impl Unknowns {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize, M: Method<CELLS, AGENTS, S>, S: Width>
+impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     Robot<CELLS, AGENTS, M, S>
 {
     /// The planner of robot `me` of a team starting at `starts` on a maze of `dims` (what a

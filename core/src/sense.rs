@@ -6,7 +6,7 @@
 use core::convert::Infallible;
 
 use crate::grid::{Cell, Dims, Dir, Grid, Terrain};
-use crate::map::{AGENT, KNOWN, KnownMap, WALL};
+use crate::map::{AGENT, KNOWN, KnownMapView, WALL};
 
 /// Index of an agent in the team's fixed order.
 pub type AgentId = usize;
@@ -92,8 +92,8 @@ pub fn free_run<const CELLS: usize>(grid: &Grid<CELLS>, from: Cell, dir: Dir, ra
 /// Senses from `at` and merges what is seen into `map`: the own cell is free; along each ray
 /// the reported free cells, then the wall that ended the ray if it is inside the grid.
 /// A reading larger than the range, or past the edge, is clipped.
-pub fn sense<const CELLS: usize, W: World>(
-    map: &mut KnownMap<CELLS>,
+pub fn sense<W: World>(
+    map: &mut KnownMapView,
     world: &mut W,
     agent: AgentId,
     at: Cell,
@@ -134,8 +134,8 @@ pub fn sense<const CELLS: usize, W: World>(
 }
 
 /// [`sense`] step by step with [`Dims::offset`] (for a cell outside the map).
-fn sense_by_offsets<const CELLS: usize, W: World>(
-    map: &mut KnownMap<CELLS>,
+fn sense_by_offsets<W: World>(
+    map: &mut KnownMapView,
     world: &mut W,
     agent: AgentId,
     at: Cell,
@@ -185,7 +185,7 @@ fn ray(dims: &Dims, (r, c): (usize, usize), dir: Dir, range: u8) -> (usize, isiz
 
 /// `Unex(x)`: unknown cells the eight rays reach from `x` on the known map, steps `1..=range`
 /// inside the grid; a ray ends (without counting) at a known wall or an agent's cell.
-pub fn unex<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8) -> u32 {
+pub fn unex(map: &KnownMapView, x: Cell, range: u8) -> u32 {
     let dims: Dims = map.dims();
     if x.index() >= dims.len() {
         return unex_by_offsets(map, x, range);
@@ -240,7 +240,7 @@ pub fn unex<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8) -> u3
 }
 
 /// [`unex`] step by step with [`Dims::offset`] (for a cell outside the map).
-fn unex_by_offsets<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8) -> u32 {
+fn unex_by_offsets(map: &KnownMapView, x: Cell, range: u8) -> u32 {
     let dims: Dims = map.dims();
     let mut count = 0;
     for dir in Dir::RAYS {
@@ -263,6 +263,7 @@ fn unex_by_offsets<const CELLS: usize>(map: &KnownMap<CELLS>, x: Cell, range: u8
 mod tests {
     use super::*;
     use crate::map::Knowledge;
+    use crate::map::KnownMap;
 
     fn grid() -> Grid<49> {
         Grid::from_ascii("#######\n#.....#\n#.#...#\n#.....#\n#...#.#\n#.....#\n#######").unwrap()

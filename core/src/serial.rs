@@ -32,7 +32,7 @@ use postcard::ser_flavors::crc::CrcModifier;
 use postcard::ser_flavors::{Cobs, Slice};
 
 use crate::grid::Dims;
-use crate::map::{Knowledge, KnownMap};
+use crate::map::{Knowledge, KnownMapView};
 use crate::wire::frame::CRC16;
 
 /// The largest message body, bytes: a radio frame of the largest MTU with its envelope, or a
@@ -367,7 +367,7 @@ pub const fn packed_len(cells: usize) -> usize {
 
 /// Writes `map` at 2 bits per cell (0 unknown, 1 free, 2 wall; cell `i` in bits `2 (i % 4)`
 /// of byte `i / 4`) into `out`; returns the bytes written (`None`: `out` is too short).
-pub fn pack_map<const CELLS: usize>(map: &KnownMap<CELLS>, out: &mut [u8]) -> Option<usize> {
+pub fn pack_map(map: &KnownMapView, out: &mut [u8]) -> Option<usize> {
     let dims = map.dims();
     let n = packed_len(dims.len());
     let out = out.get_mut(..n)?;
@@ -404,6 +404,7 @@ pub fn unpack_cell(packed: &[u8], dims: Dims, index: usize) -> Option<Knowledge>
 mod tests {
     use super::*;
     use crate::grid::Terrain;
+    use crate::map::KnownMap;
 
     /// Encodes `msg`, feeds the bytes one by one and checks that exactly `msg` comes out.
     fn roundtrip(msg: &FromRobot<'_>) {

@@ -1,24 +1,74 @@
 //! The team's shared state: the known map, every agent's position and goal, and the view range.
 //!
 //! Methods read it to plan and write the goals; the [`Explorer`](crate::Explorer) owns it.
+//!
+//! Like the map, the team comes with its map's capacity erased: a [`Team<CELLS, AGENTS>`]
+//! derefs and coerces to a [`TeamView<AGENTS>`], which is what the methods take, so a method
+//! is compiled once per team size, whatever the map's capacity.
+
+use core::ops::{Deref, DerefMut};
 
 use heapless::Vec;
 
 use crate::error::SetupError;
 use crate::grid::{Cell, Dims};
-use crate::map::KnownMap;
+use crate::map::{KnownMap, KnownMapInner, KnownMapView};
 use crate::sense::AgentId;
 
-/// Shared state of a team of at most `AGENTS` agents on a map of at most `CELLS` cells.
+/// Shared state of a team of at most `AGENTS` agents, over the storage `S` of its map's
+/// cells (see [`Team`] and [`TeamView`]).
 #[derive(Clone, Debug)]
-pub struct Team<const CELLS: usize, const AGENTS: usize> {
-    pub(crate) map: KnownMap<CELLS>,
+pub struct TeamInner<const AGENTS: usize, S: ?Sized> {
     pub(crate) pos: Vec<Cell, AGENTS>,
     pub(crate) goals: Vec<Cell, AGENTS>,
     pub(crate) active: Vec<bool, AGENTS>,
     pub(crate) range: u8,
     /// A robot's own zone on its replica (docs/decentralized.md §12); `None` for the team.
     pub(crate) zone: Option<Zone<AGENTS>>,
+    // Last, so that the map's storage can be unsized.
+    pub(crate) map: KnownMapInner<S>,
+}
+
+/// Shared state of a team of at most `AGENTS` agents on a map of at most `CELLS` cells.
+pub type Team<const CELLS: usize, const AGENTS: usize> = TeamInner<AGENTS, [u8; CELLS]>;
+
+/// A team of at most `AGENTS` agents on a map of any capacity: what `&Team<CELLS, AGENTS>`
+/// coerces to, and what a [`Method`](crate::Method) plans on.
+pub type TeamView<const AGENTS: usize> = TeamInner<AGENTS, [u8]>;
+
+impl<const CELLS: usize, const AGENTS: usize> Deref for TeamInner<AGENTS, [u8; CELLS]> {
+    type Target = TeamView<AGENTS>;
+
+    #[inline]
+    fn deref(&self) -> &TeamView<AGENTS> {
+        self
+    }
+}
+
+impl<const CELLS: usize, const AGENTS: usize> DerefMut for TeamInner<AGENTS, [u8; CELLS]> {
+    #[inline]
+    fn deref_mut(&mut self) -> &mut TeamView<AGENTS> {
+        self
+    }
+}
+
+impl<const CELLS: usize, const AGENTS: usize> TeamInner<AGENTS, [u8; CELLS]> {
+    /// The known map, at its capacity.
+    pub fn map(&self) -> &KnownMap<CELLS> {
+        &self.map
+    }
+
+    /// The team with its map's capacity erased.
+    #[inline]
+    pub fn as_view(&self) -> &TeamView<AGENTS> {
+        self
+    }
+
+    /// The team with its map's capacity erased, to change.
+    #[inline]
+    pub fn as_mut_view(&mut self) -> &mut TeamView<AGENTS> {
+        self
+    }
 }
 
 /// A robot's zone: the cells whose nearest start (Manhattan distance, ties to the lower
@@ -55,9 +105,9 @@ impl<const AGENTS: usize> Zone<AGENTS> {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
+impl<const AGENTS: usize> TeamView<AGENTS> {
     /// The known map.
-    pub fn map(&self) -> &KnownMap<CELLS> {
+    pub fn map(&self) -> &KnownMapView {
         &self.map
     }
 
@@ -163,7 +213,7 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
+impl<const CELLS: usize, const AGENTS: usize> TeamInner<AGENTS, [u8; CELLS]> {
     /// A team state from a picture of its knowledge, to test a method's rule by hand
     /// (`core/examples/custom_method.rs`): `#` known wall, `.` known free, `?` unknown, a digit
     /// `k` agent `k` on a known-free cell (its goal: its own cell); rows of equal length,
@@ -241,7 +291,7 @@ impl<const CELLS: usize, const AGENTS: usize> Team<CELLS, AGENTS> {
         {
             return Err(SetupError::NoAgents);
         }
-        let mut team = Team {
+        let mut team = TeamInner {
             map,
             pos: Vec::new(),
             goals: Vec::new(),

@@ -172,7 +172,7 @@ impl core::fmt::Display for Decimal {
 
 /// Runs every case with a fresh method from `make`, prints one line per case, then the
 /// memory figures, and exits (success only if every case was explored).
-pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
+pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<AGENTS, S>>(
     name: &str,
     field: &str,
     cases: &[Case],

@@ -286,7 +286,7 @@ impl Plan {
 /// [`serve`]) or a port failure.
 // Not inlined: each method's session has its own frame, and only one is live at a time.
 #[inline(never)]
-fn session<P: Read + Write, T: Meter, M: Method<CELLS, AGENTS, Scratch>>(
+fn session<P: Read + Write, T: Meter, M: Method<AGENTS, Scratch>>(
     port: &mut Port<'_, P, T>,
     plan: &Plan,
     method: M,

@@ -116,7 +116,7 @@ pub enum CaseError {
 }
 
 /// Runs `case` with the method `make` makes, reading `clock` around every agent step.
-pub fn run_case<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
+pub fn run_case<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<AGENTS, S>>(
     case: &Case,
     make: impl FnOnce() -> M,
     clock: &mut dyn FnMut() -> u64,
@@ -145,7 +145,7 @@ pub fn make_world<const CELLS: usize, const AGENTS: usize>(
 /// Explores `world` from `starts` through a simulated fleet, one agent step at a time;
 /// `probe` measures the stack of every planner call made from this frame.
 #[inline(never)]
-pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<CELLS, AGENTS, S>>(
+pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<AGENTS, S>>(
     world: &Grid<CELLS>,
     starts: &[Cell],
     make: impl FnOnce() -> M,

@@ -374,8 +374,8 @@ pub fn hedac_fields(golden_dir: &Path, runs: u32) -> anyhow::Result<String> {
                     hfx.compute(ex.team());
                 }
                 let agent = ex.next_agent();
-                let c32 = Method::<C, A>::next_cell(&mut *h32, ex.team(), agent, &mut bfs);
-                let cfx = Method::<C, A>::next_cell(&mut *hfx, ex.team(), agent, &mut bfs);
+                let c32 = Method::<A>::next_cell(&mut *h32, ex.team(), agent, &mut bfs.view());
+                let cfx = Method::<A>::next_cell(&mut *hfx, ex.team(), agent, &mut bfs.view());
                 let Ok(step) = ex.step_agent(&mut grid);
                 let chosen = match step {
                     Step::Finished(_) => break,

@@ -297,7 +297,7 @@ impl<'a, const C: usize> Run<'a, C> {
 }
 
 impl<const C: usize> Run<'_, C> {
-    fn go<const A: usize, const W: usize, M: Method<C, A>>(
+    fn go<const A: usize, const W: usize, M: Method<A>>(
         self,
         make: impl Fn() -> M,
     ) -> Result<DecentralResult, SimError> {

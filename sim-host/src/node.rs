@@ -92,7 +92,7 @@ pub struct LocalNode<const C: usize, const A: usize, const W: usize, M> {
     inbox: Vec<Report>,
 }
 
-impl<const C: usize, const A: usize, const W: usize, M: Method<C, A>> LocalNode<C, A, W, M> {
+impl<const C: usize, const A: usize, const W: usize, M: Method<A>> LocalNode<C, A, W, M> {
     /// A node of `robot` and `link`.
     pub fn new(robot: Robot<C, A, M>, link: Link<A, W>) -> Self {
         LocalNode {
@@ -120,7 +120,7 @@ impl<const C: usize, const A: usize, const W: usize, M: Method<C, A>> LocalNode<
     }
 }
 
-impl<const C: usize, const A: usize, const W: usize, M: Method<C, A>> Node<C>
+impl<const C: usize, const A: usize, const W: usize, M: Method<A>> Node<C>
     for LocalNode<C, A, W, M>
 {
     type Error = core::convert::Infallible;

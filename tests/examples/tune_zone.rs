@@ -12,11 +12,7 @@ use mazeswarm_sim::sim::Maze;
 use mazeswarm_sim::sweep::{Group, maze_seed};
 use rayon::prelude::*;
 
-fn run<const C: usize, const A: usize, M: Method<C, A>>(
-    g: &Grid<C>,
-    s: &[Cell],
-    m: M,
-) -> (u32, u64) {
+fn run<const C: usize, const A: usize, M: Method<A>>(g: &Grid<C>, s: &[Cell], m: M) -> (u32, u64) {
     let mut world = g.clone();
     let mut ex = Box::new(Explorer::<C, A, M>::new(g, s, m, Config::default()).unwrap());
     ex.run(&mut world).unwrap();

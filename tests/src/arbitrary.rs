@@ -243,7 +243,7 @@ pub fn run_checked(case: &Case) -> Result<Checked, String> {
     Ok(Checked::Ended(stop, ex.rounds()))
 }
 
-fn check_state<M: mazeswarm_core::Method<CELLS, AGENTS>>(
+fn check_state<M: mazeswarm_core::Method<AGENTS>>(
     ex: &Explorer<CELLS, AGENTS, M>,
     truth: &Grid<CELLS>,
     failed: Option<(usize, Cell)>,

@@ -53,7 +53,7 @@ fn no_run_of_any_method_beats_the_lower_bound() {
                 others[(i % others.len() as u64) as usize],
             ];
             for kind in kinds {
-                let m = AnyMethod::new(
+                let m = AnyMethod::<C, A, _>::new(
                     kind,
                     &Params::default(),
                     Xoshiro256PlusPlus::seed_from_u64(i),
@@ -113,7 +113,7 @@ fn an_unexplorable_maze_has_no_bound_and_no_complete_run() {
         lower_bound(&g, &s, 2, 64, &mut scratch),
         Err(BoundError::Unexplorable { .. })
     ));
-    let m = AnyMethod::<_, _, Xoshiro256PlusPlus>::seeded(MethodKind::CuNew, &Params::default())
+    let m = AnyMethod::<C, A, Xoshiro256PlusPlus>::seeded(MethodKind::CuNew, &Params::default())
         .unwrap();
     let mut ex: Explorer<C, A, _> = Explorer::new(&g, &s, m, Config::default()).unwrap();
     let mut world = g.clone();
@@ -136,7 +136,7 @@ fn the_bound_of_a_large_maze_is_below_a_run() {
         let took = t.elapsed();
         println!("63x63 p {p}: {b:?} in {took:?}");
         let m =
-            AnyMethod::<_, _, Xoshiro256PlusPlus>::seeded(MethodKind::CuZone, &Params::default())
+            AnyMethod::<C, A, Xoshiro256PlusPlus>::seeded(MethodKind::CuZone, &Params::default())
                 .unwrap();
         let mut ex: Box<Explorer<L, A, _>> =
             Box::new(Explorer::new(&g, &starts, m, Config::default()).unwrap());

@@ -123,16 +123,31 @@ proptest! {
         let (mut g, starts) = world(size, p, agents.min(4), seed);
         let mut ex = explorer(kind, &g, &starts, seed);
         let mut steps = 0u64;
+        // Whether an agent moved in the current round and in the last complete one.
+        let (mut moved, mut moved_last_round) = (false, true);
         let reason = loop {
             let Ok(step) = ex.step_agent(&mut g);
             check_invariants(&ex, &g)?;
             steps += 1;
-            if let Step::Finished(r) = step {
-                break r;
+            match step {
+                Step::Finished(r) => break r,
+                Step::Moved { .. } => moved = true,
+                Step::Stayed { .. } => {}
+            }
+            if !ex.in_round() {
+                (moved_last_round, moved) = (moved, false);
             }
         };
-        prop_assert_eq!(reason, StopReason::Explored, "{} after {} steps", kind, steps);
-        prop_assert!(ex.map().is_complete());
+        // A goal-based team whose agents all wait (each one's path held by another) stops
+        // `stuck` by the model's rule (docs/model.md §9): rare, but cu_jgr does on some
+        // corridor mazes, as the published code would. Then nobody moved in the last round.
+        if reason == StopReason::Stuck {
+            prop_assert!(!moved_last_round, "{} stuck after a round with a move", kind);
+            prop_assert!(!ex.map().is_complete());
+        } else {
+            prop_assert_eq!(reason, StopReason::Explored, "{} after {} steps", kind, steps);
+            prop_assert!(ex.map().is_complete());
+        }
         prop_assert!(ex.rounds() <= ex.round_limit());
     }
 

@@ -258,7 +258,10 @@ fn foreign_agents_are_no_panic() {
         assert_eq!(ex.team().position(agent), d.cell(0, 0).unwrap());
         assert_eq!(ex.team().goal(agent), d.cell(0, 0).unwrap());
         let mut bfs = Bfs::<256>::new();
-        assert_eq!(goal_step(ex.team(), agent, &mut bfs, PathRule::Snew), None);
+        assert_eq!(
+            goal_step(ex.team(), agent, &mut bfs.view(), PathRule::Snew),
+            None
+        );
     }
     assert_eq!(ex.positions(), &starts);
 }

@@ -8,8 +8,8 @@ use heapless::Vec;
 
 use crate::grid::Cell;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, INF, Width};
-use crate::team::Team;
+use crate::search::{BfsView, Blocking, INF, Width};
+use crate::team::TeamView;
 use crate::util::first_n;
 
 /// Bautin et al.'s minimum-position assignment. Holds the agents-by-cells distance table.
@@ -78,8 +78,8 @@ impl Best {
 
 /// Fills row `k` of `table` with agent `k`'s distances, agents not blocking.
 pub(crate) fn fill_table<const CELLS: usize, const AGENTS: usize, W: Width>(
-    team: &Team<CELLS, AGENTS>,
-    bfs: &mut Bfs<CELLS, W>,
+    team: &TeamView<AGENTS>,
+    bfs: &mut BfsView<'_, W>,
     table: &mut [[u16; CELLS]],
 ) {
     for (k, row) in table.iter_mut().enumerate().take(team.len()) {
@@ -89,14 +89,12 @@ pub(crate) fn fill_table<const CELLS: usize, const AGENTS: usize, W: Width>(
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
-    for CuBso<CELLS, AGENTS>
-{
+impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<AGENTS, W> for CuBso<CELLS, AGENTS> {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuBso)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, _initial: bool) {
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, _initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
@@ -157,14 +155,16 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::search::Bfs;
+    use crate::team::Team;
     use crate::team::team_from_ascii;
 
     fn goals(text: &str) -> [(usize, usize); 2] {
         let mut team: Team<64, 2> = team_from_ascii(text, 2);
-        Method::<64, 2>::assign(
+        Method::<2>::assign(
             &mut CuBso::<64, 2>::new(),
             &mut team,
-            &mut Bfs::new(),
+            &mut Bfs::<64>::new().view(),
             false,
         );
         let d = team.dims();

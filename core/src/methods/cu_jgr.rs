@@ -6,9 +6,9 @@
 use core::f64::consts::PI;
 
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, INF, PathRule, Width};
+use crate::search::{BfsView, Blocking, INF, PathRule, Width};
 use crate::sense::unex;
-use crate::team::Team;
+use crate::team::TeamView;
 
 /// The paper's lambda for cu_jgr.
 pub const DEFAULT_LAMBDA: f64 = 0.8;
@@ -32,12 +32,12 @@ impl CuJgr {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W> for CuJgr {
+impl<const AGENTS: usize, W: Width> Method<AGENTS, W> for CuJgr {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuJgr)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
@@ -95,12 +95,19 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::search::Bfs;
+    use crate::team::Team;
     use crate::team::team_from_ascii;
 
     fn goal(lambda: f64) -> (usize, usize) {
         // Unknown (1,1), (1,2), (1,7) at distances 3, 2, 3; Unex (R = 2) 1, 1, 0.
         let mut team: Team<64, 1> = team_from_ascii("##########\n#??.0..?.#\n##########", 2);
-        Method::<64, 1>::assign(&mut CuJgr::new(lambda), &mut team, &mut Bfs::new(), true);
+        Method::<1>::assign(
+            &mut CuJgr::new(lambda),
+            &mut team,
+            &mut Bfs::<64>::new().view(),
+            true,
+        );
         team.dims().coords(team.goals()[0])
     }
 

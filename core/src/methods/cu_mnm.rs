@@ -9,9 +9,9 @@ use rand_core::Rng;
 use crate::grid::Cell;
 use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, INF, Width, closer_neighbours};
+use crate::search::{BfsView, Blocking, INF, Width, closer_neighbours};
 use crate::sense::AgentId;
-use crate::team::Team;
+use crate::team::TeamView;
 use crate::util::below;
 
 /// Marjovi et al.'s cost-utility, with random path ties drawn from `R`.
@@ -27,14 +27,12 @@ impl<R: Rng> CuMnm<R> {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize, R: Rng, W: Width> Method<CELLS, AGENTS, W>
-    for CuMnm<R>
-{
+impl<const AGENTS: usize, R: Rng, W: Width> Method<AGENTS, W> for CuMnm<R> {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuMnm)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
@@ -69,9 +67,9 @@ impl<const CELLS: usize, const AGENTS: usize, R: Rng, W: Width> Method<CELLS, AG
 
     fn next_cell(
         &mut self,
-        team: &Team<CELLS, AGENTS>,
+        team: &TeamView<AGENTS>,
         agent: AgentId,
-        bfs: &mut Bfs<CELLS, W>,
+        bfs: &mut BfsView<'_, W>,
     ) -> Option<Cell> {
         let start = team.position(agent);
         let goal = *team.goals().get(agent)?;
@@ -97,6 +95,8 @@ impl<const CELLS: usize, const AGENTS: usize, R: Rng, W: Width> Method<CELLS, AG
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::search::Bfs;
+    use crate::team::Team;
     use crate::team::team_from_ascii;
     use rand_core::SeedableRng;
     use rand_xoshiro::Xoshiro256PlusPlus;
@@ -107,7 +107,7 @@ mod tests {
         // Agent 1 cannot pass agent 0, so only (1,3) is reachable for it.
         let mut team: Team<64, 2> = team_from_ascii("##########\n#1.?.0.?.#\n##########", 2);
         let mut m = CuMnm::new(Xoshiro256PlusPlus::seed_from_u64(1));
-        Method::<64, 2>::assign(&mut m, &mut team, &mut Bfs::new(), true);
+        Method::<2>::assign(&mut m, &mut team, &mut Bfs::<64>::new().view(), true);
         let d = team.dims();
         assert_eq!(d.coords(team.goals()[0]), (1, 7));
         assert_eq!(d.coords(team.goals()[1]), (1, 3));
@@ -122,7 +122,8 @@ mod tests {
             let d = team.dims();
             team.set_goal(0, d.cell(2, 2).unwrap());
             let mut m = CuMnm::new(Xoshiro256PlusPlus::seed_from_u64(seed));
-            let step = Method::<64, 1>::next_cell(&mut m, &team, 0, &mut Bfs::new()).unwrap();
+            let step =
+                Method::<1>::next_cell(&mut m, &team, 0, &mut Bfs::<64>::new().view()).unwrap();
             seen[usize::from(d.coords(step) == (1, 2))] = true;
         }
         assert_eq!(seen, [true, true]);

@@ -10,9 +10,9 @@ use heapless::Vec;
 use crate::grid::Cell;
 use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, INF, PathRule, Width, walk_back};
+use crate::search::{BfsView, Blocking, INF, PathRule, Width, walk_back};
 use crate::sense::{AgentId, unex};
-use crate::team::Team;
+use crate::team::TeamView;
 use crate::util::first_n;
 
 /// The paper's lambda.
@@ -43,11 +43,11 @@ impl CuNew {
 
     /// `choose(agent, R)`: searches from the agent only as far as the nearest cells of R;
     /// `reserved` are the cells not in R.
-    fn choose<const CELLS: usize, const AGENTS: usize, W: Width>(
+    fn choose<const AGENTS: usize, W: Width>(
         &self,
-        team: &Team<CELLS, AGENTS>,
+        team: &TeamView<AGENTS>,
         agent: AgentId,
-        bfs: &mut Bfs<CELLS, W>,
+        bfs: &mut BfsView<'_, W>,
         reserved: &[Cell],
     ) -> Cell {
         let at = team.position(agent);
@@ -125,10 +125,10 @@ impl CuNew {
 /// order that needs a goal gets `choose(team, agent, reserved)`, where `reserved` holds the
 /// unknown goals already taken (agents do not share goals while there are at least as many
 /// unknown cells as agents).
-pub(crate) fn assign_distinct<const CELLS: usize, const AGENTS: usize>(
-    team: &mut Team<CELLS, AGENTS>,
+pub(crate) fn assign_distinct<const AGENTS: usize>(
+    team: &mut TeamView<AGENTS>,
     initial: bool,
-    mut choose: impl FnMut(&mut Team<CELLS, AGENTS>, AgentId, &[Cell]) -> Cell,
+    mut choose: impl FnMut(&mut TeamView<AGENTS>, AgentId, &[Cell]) -> Cell,
 ) {
     let distinct = team.map().unknown_count() >= team.active_agents().count();
     // The cells removed from R: at most one per agent.
@@ -156,12 +156,12 @@ pub(crate) fn assign_distinct<const CELLS: usize, const AGENTS: usize>(
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W> for CuNew {
+impl<const AGENTS: usize, W: Width> Method<AGENTS, W> for CuNew {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuNew)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         let unknown = team.map().unknown_count();
         if unknown == 0 {
             return;
@@ -175,6 +175,8 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::search::Bfs;
+    use crate::team::Team;
     use crate::team::team_from_ascii;
 
     fn coords<const A: usize>(team: &Team<128, A>) -> Vec<(usize, usize), A> {
@@ -188,7 +190,12 @@ mod tests {
         // (1,3) -> 2 + 2 = 4, (1,7) -> 2 + 6 = 8; the path Unex sums are 3 and 3.
         // Scores 4/8 + 0.2 * 1 = 0.7 and 8/8 + 0.2 = 1.2: (1,7). Agent 1 gets the rest.
         let mut team: Team<128, 2> = team_from_ascii("##########\n#1.?.0.?.#\n##########", 2);
-        Method::<128, 2>::assign(&mut CuNew::default(), &mut team, &mut Bfs::new(), true);
+        Method::<2>::assign(
+            &mut CuNew::default(),
+            &mut team,
+            &mut Bfs::<128>::new().view(),
+            true,
+        );
         assert_eq!(&coords(&team)[..], &[(1, 7), (1, 3)]);
     }
 
@@ -198,12 +205,12 @@ mod tests {
         // along the SNEW paths: (1,2) 1 + (1,3) 2 + (1,4) 2 = 5; (1,6) 2 + (1,5) 2 + (1,4) 2
         // = 6. Scores 1 + 0.2 * 5/6 and 1 + 0.2: (1,6).
         let mut team: Team<128, 1> = team_from_ascii("###########\n#??.0.???.#\n###########", 2);
-        let mut bfs = Bfs::new();
-        Method::<128, 1>::assign(&mut CuNew::default(), &mut team, &mut bfs, true);
+        let mut bfs: Bfs<128> = Bfs::new();
+        Method::<1>::assign(&mut CuNew::default(), &mut team, &mut bfs.view(), true);
         assert_eq!(&coords(&team)[..], &[(1, 6)]);
         // With lambda 0 both score 1: the first in row-major order wins.
         let mut team: Team<128, 1> = team_from_ascii("###########\n#.?.0.?..##\n###########", 2);
-        Method::<128, 1>::assign(&mut CuNew::new(0.0), &mut team, &mut bfs, true);
+        Method::<1>::assign(&mut CuNew::new(0.0), &mut team, &mut bfs.view(), true);
         assert_eq!(&coords(&team)[..], &[(1, 2)]);
     }
 
@@ -212,15 +219,27 @@ mod tests {
         let text = "#########\n#?.1...?#\n#########\n#0......#\n#########";
         // Two agents, two unknown cells: agent 0 keeps (1,1), so agent 1 must take (1,7).
         let mut team: Team<128, 2> = team_from_ascii(text, 2);
-        team.set_goal(0, team.dims().cell(1, 1).unwrap());
-        Method::<128, 2>::assign(&mut CuNew::default(), &mut team, &mut Bfs::new(), false);
+        let g = team.dims().cell(1, 1).unwrap();
+        team.set_goal(0, g);
+        Method::<2>::assign(
+            &mut CuNew::default(),
+            &mut team,
+            &mut Bfs::<128>::new().view(),
+            false,
+        );
         assert_eq!(&coords(&team)[..], &[(1, 1), (1, 7)]);
         // Three agents, two unknown cells: no reservation, agent 1 takes the nearest (1,1);
         // agent 2, shut in row 3 with nothing unknown, keeps its own cell.
         let text3 = "#########\n#?.1...?#\n#########\n#0.....2#\n#########";
         let mut team: Team<128, 3> = team_from_ascii(text3, 2);
-        team.set_goal(0, team.dims().cell(1, 1).unwrap());
-        Method::<128, 3>::assign(&mut CuNew::default(), &mut team, &mut Bfs::new(), false);
+        let g = team.dims().cell(1, 1).unwrap();
+        team.set_goal(0, g);
+        Method::<3>::assign(
+            &mut CuNew::default(),
+            &mut team,
+            &mut Bfs::<128>::new().view(),
+            false,
+        );
         assert_eq!(&coords(&team)[..], &[(1, 1), (1, 1), (3, 7)]);
     }
 }

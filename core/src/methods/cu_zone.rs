@@ -23,9 +23,9 @@
 use crate::grid::Cell;
 use crate::methods::cu_new::assign_distinct;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, INF, PathRule, Width, walk_back};
+use crate::search::{BfsView, Blocking, INF, PathRule, Width, walk_back};
 use crate::sense::{AgentId, unex};
-use crate::team::Team;
+use crate::team::TeamView;
 
 /// cu_new's lambda, used for the tie-break among the cells of smallest effective distance.
 pub const DEFAULT_LAMBDA: f64 = 0.2;
@@ -114,7 +114,7 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
 
     /// The effective distance of unknown cell `k` for `agent` whose planning-grid distance is
     /// `d` (see the module documentation).
-    fn effective(&self, team: &Team<CELLS, AGENTS>, agent: AgentId, k: Cell, d: u16) -> f64 {
+    fn effective(&self, team: &TeamView<AGENTS>, agent: AgentId, k: Cell, d: u16) -> f64 {
         let territory = Self::weight(self.params.territory);
         let spread = Self::weight(self.params.spread);
         let mut e = f64::from(d);
@@ -158,9 +158,9 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
     /// `reserved` are the cells not in R.
     fn choose<W: Width>(
         &self,
-        team: &Team<CELLS, AGENTS>,
+        team: &TeamView<AGENTS>,
         agent: AgentId,
-        bfs: &Bfs<CELLS, W>,
+        bfs: &BfsView<'_, W>,
         reserved: &[Cell],
     ) -> Cell {
         let at = team.position(agent);
@@ -227,14 +227,14 @@ impl<const CELLS: usize, const AGENTS: usize> CuZone<CELLS, AGENTS> {
     }
 }
 
-impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
+impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<AGENTS, W>
     for CuZone<CELLS, AGENTS>
 {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuZone)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         let unknown = team.map().unknown_count();
         if unknown == 0 {
             return;
@@ -262,6 +262,8 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
 mod tests {
     use super::*;
     use crate::methods::CuNew;
+    use crate::search::Bfs;
+    use crate::team::Team;
     use crate::team::team_from_ascii;
     use heapless::Vec;
 
@@ -284,9 +286,14 @@ mod tests {
         };
         let mut a: Team<128, 2> = team_from_ascii(text, 2);
         let mut b: Team<128, 2> = team_from_ascii(text, 2);
-        let mut bfs = Bfs::new();
-        Method::<128, 2>::assign(&mut CuZone::<128, 2>::new(zero), &mut a, &mut bfs, true);
-        Method::<128, 2>::assign(&mut CuNew::default(), &mut b, &mut bfs, true);
+        let mut bfs: Bfs<128> = Bfs::new();
+        Method::<2>::assign(
+            &mut CuZone::<128, 2>::new(zero),
+            &mut a,
+            &mut bfs.view(),
+            true,
+        );
+        Method::<2>::assign(&mut CuNew::default(), &mut b, &mut bfs.view(), true);
         assert_eq!(coords(&a), coords(&b));
         assert_eq!(&coords(&a)[..], &[(1, 7), (1, 3)]);
     }
@@ -298,12 +305,17 @@ mod tests {
         // (1,8), and agent 1 across the room to (1,1). cu_zone: e(1,8) = 3 + 3 * (3 - 1) = 9
         // against e(1,1) = 4, so agent 0 takes (1,1) and agent 1 the cell beside it.
         let text = "############\n#?...0..?..#\n#.......1..#\n############";
-        let mut bfs = Bfs::new();
+        let mut bfs: Bfs<128> = Bfs::new();
         let mut team: Team<128, 2> = team_from_ascii(text, 2);
-        Method::<128, 2>::assign(&mut CuNew::default(), &mut team, &mut bfs, true);
+        Method::<2>::assign(&mut CuNew::default(), &mut team, &mut bfs.view(), true);
         assert_eq!(&coords(&team)[..], &[(1, 8), (1, 1)]);
         let mut team: Team<128, 2> = team_from_ascii(text, 2);
-        Method::<128, 2>::assign(&mut CuZone::<128, 2>::default(), &mut team, &mut bfs, true);
+        Method::<2>::assign(
+            &mut CuZone::<128, 2>::default(),
+            &mut team,
+            &mut bfs.view(),
+            true,
+        );
         assert_eq!(&coords(&team)[..], &[(1, 1), (1, 8)]);
     }
 
@@ -314,12 +326,17 @@ mod tests {
         // the path's unexplored view) goes to (1,2); cu_zone's gain term prefers the cell
         // that would be left behind with less around it, (1,6).
         let text = "##########\n#??.0.?..#\n##########";
-        let mut bfs = Bfs::new();
+        let mut bfs: Bfs<128> = Bfs::new();
         let mut team: Team<128, 1> = team_from_ascii(text, 2);
-        Method::<128, 1>::assign(&mut CuNew::default(), &mut team, &mut bfs, true);
+        Method::<1>::assign(&mut CuNew::default(), &mut team, &mut bfs.view(), true);
         assert_eq!(&coords(&team)[..], &[(1, 2)]);
         let mut team: Team<128, 1> = team_from_ascii(text, 2);
-        Method::<128, 1>::assign(&mut CuZone::<128, 1>::default(), &mut team, &mut bfs, true);
+        Method::<1>::assign(
+            &mut CuZone::<128, 1>::default(),
+            &mut team,
+            &mut bfs.view(),
+            true,
+        );
         assert_eq!(&coords(&team)[..], &[(1, 6)]);
     }
 }

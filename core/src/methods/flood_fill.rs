@@ -5,19 +5,19 @@
 
 use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, PathRule, Width};
-use crate::team::Team;
+use crate::search::{BfsView, Blocking, PathRule, Width};
+use crate::team::TeamView;
 
 /// The flood-fill baseline.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FloodFill;
 
-impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W> for FloodFill {
+impl<const AGENTS: usize, W: Width> Method<AGENTS, W> for FloodFill {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::FloodFill)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, _initial: bool) {
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, _initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
@@ -49,11 +49,18 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::search::Bfs;
+    use crate::team::Team;
     use crate::team::team_from_ascii;
 
     fn goals(text: &str) -> heapless::Vec<(usize, usize), 2> {
         let mut team: Team<64, 2> = team_from_ascii(text, 2);
-        Method::<64, 2>::assign(&mut FloodFill, &mut team, &mut Bfs::new(), false);
+        Method::<2>::assign(
+            &mut FloodFill,
+            &mut team,
+            &mut Bfs::<64>::new().view(),
+            false,
+        );
         let d = team.dims();
         team.goals().iter().map(|&g| d.coords(g)).collect()
     }

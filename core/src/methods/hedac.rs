@@ -11,10 +11,10 @@ use fixed::types::I16F16;
 
 use crate::grid::{Cell, Dir};
 use crate::methods::{Method, MethodKind, ParamError, StopPolicy};
-use crate::search::{Bfs, Width};
+use crate::search::{BfsView, Width};
 use crate::sense::AgentId;
 use crate::stop::StopReason;
-use crate::team::Team;
+use crate::team::TeamView;
 
 /// The published alpha.
 pub const DEFAULT_ALPHA: f64 = 10.0;
@@ -138,7 +138,7 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
     }
 
     /// Recomputes the field from the team's map (what `begin_round` does).
-    pub fn compute<const AGENTS: usize>(&mut self, team: &Team<CELLS, AGENTS>) {
+    pub fn compute<const AGENTS: usize>(&mut self, team: &TeamView<AGENTS>) {
         self.compute_with(team, true);
     }
 
@@ -147,7 +147,7 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
     /// further sweep does too (the same arithmetic on the same numbers), so only the last one,
     /// which also keeps the blocked cells, remains to be done. From `u = 0` the f64 field of a
     /// 15x15 maze settles after some 30 to 60 of the 100 sweeps.
-    fn compute_with<const AGENTS: usize>(&mut self, team: &Team<CELLS, AGENTS>, settle: bool) {
+    fn compute_with<const AGENTS: usize>(&mut self, team: &TeamView<AGENTS>, settle: bool) {
         let map = team.map();
         let dims = map.dims();
         let n = dims.len();
@@ -276,30 +276,24 @@ fn sweep<T: FieldNum>(
     changed
 }
 
-impl<T: FieldNum, const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
+impl<T: FieldNum, const CELLS: usize, const AGENTS: usize, W: Width> Method<AGENTS, W>
     for Hedac<T, CELLS>
 {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::Hedac)
     }
 
-    fn begin_round(&mut self, team: &Team<CELLS, AGENTS>) {
+    fn begin_round(&mut self, team: &TeamView<AGENTS>) {
         self.compute(team);
     }
 
-    fn assign(
-        &mut self,
-        _team: &mut Team<CELLS, AGENTS>,
-        _bfs: &mut Bfs<CELLS, W>,
-        _initial: bool,
-    ) {
-    }
+    fn assign(&mut self, _team: &mut TeamView<AGENTS>, _bfs: &mut BfsView<'_, W>, _initial: bool) {}
 
     fn next_cell(
         &mut self,
-        team: &Team<CELLS, AGENTS>,
+        team: &TeamView<AGENTS>,
         agent: AgentId,
-        _bfs: &mut Bfs<CELLS, W>,
+        _bfs: &mut BfsView<'_, W>,
     ) -> Option<Cell> {
         let map = team.map();
         let dims = map.dims();
@@ -329,6 +323,8 @@ impl<T: FieldNum, const CELLS: usize, const AGENTS: usize, W: Width> Method<CELL
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::search::Bfs;
+    use crate::team::Team;
     use crate::team::team_from_ascii;
 
     #[test]
@@ -336,13 +332,13 @@ mod tests {
         // With no sweeps the field is 0 everywhere: the first legal neighbour in S, N, E, W.
         let mut team: Team<64, 2> = team_from_ascii("#####\n#...#\n#.0.#\n#.1.#\n#####", 2);
         let mut h: Hedac<f64, 64> = Hedac::new(10.0, 0);
-        Method::<64, 2>::begin_round(&mut h, &team);
+        Method::<2>::begin_round(&mut h, &team);
         let d = team.dims();
-        let step = Method::<64, 2>::next_cell(&mut h, &team, 0, &mut Bfs::new());
+        let step = Method::<2>::next_cell(&mut h, &team, 0, &mut Bfs::<64>::new().view());
         // S holds agent 1 (anti-collision), so N.
         assert_eq!(step.map(|c| d.coords(c)), Some((1, 2)));
         team.map.set_occupied(d.cell(3, 2).unwrap(), false);
-        let step = Method::<64, 2>::next_cell(&mut h, &team, 0, &mut Bfs::new());
+        let step = Method::<2>::next_cell(&mut h, &team, 0, &mut Bfs::<64>::new().view());
         assert_eq!(step.map(|c| d.coords(c)), Some((3, 2)));
     }
 
@@ -396,23 +392,23 @@ mod tests {
     fn the_field_pulls_towards_unknown_cells() {
         let team: Team<64, 1> = team_from_ascii("#######\n#??.0.#\n#######", 2);
         let mut h: Hedac<f64, 64> = Hedac::new(10.0, 100);
-        Method::<64, 1>::begin_round(&mut h, &team);
+        Method::<1>::begin_round(&mut h, &team);
         let d = team.dims();
         let u = |r, c| h.field()[d.cell(r, c).unwrap().index()];
         assert!(u(1, 1) > u(1, 2) && u(1, 2) > u(1, 3) && u(1, 3) > u(1, 5));
-        let step = Method::<64, 1>::next_cell(&mut h, &team, 0, &mut Bfs::new());
+        let step = Method::<1>::next_cell(&mut h, &team, 0, &mut Bfs::<64>::new().view());
         assert_eq!(step.map(|c| d.coords(c)), Some((1, 3)));
         // f32 and fixed point agree here.
         let mut h32: Hedac<f32, 64> = Hedac::new(10.0, 100);
-        Method::<64, 1>::begin_round(&mut h32, &team);
+        Method::<1>::begin_round(&mut h32, &team);
         assert_eq!(
-            Method::<64, 1>::next_cell(&mut h32, &team, 0, &mut Bfs::new()),
+            Method::<1>::next_cell(&mut h32, &team, 0, &mut Bfs::<64>::new().view()),
             step
         );
         let mut hfx: Hedac<I16F16, 64> = Hedac::new(10.0, 100);
-        Method::<64, 1>::begin_round(&mut hfx, &team);
+        Method::<1>::begin_round(&mut hfx, &team);
         assert_eq!(
-            Method::<64, 1>::next_cell(&mut hfx, &team, 0, &mut Bfs::new()),
+            Method::<1>::next_cell(&mut hfx, &team, 0, &mut Bfs::<64>::new().view()),
             step
         );
     }

@@ -3,6 +3,13 @@
 //! Goal-based methods (every method but HEDAC) assign goals at the end of each round and move
 //! each agent one step along a path to its goal; HEDAC computes a field at the start of each
 //! round and climbs it. [`AnyMethod`] chooses one at run time by [`MethodKind`].
+//!
+//! A method plans on views: a [`TeamView`] of up to `AGENTS` agents and a
+//! [`BfsView`] of search scratch, both with the map's capacity erased,
+//! so a method is compiled once per team size and search width, whatever the map's
+//! capacity; only the [`Explorer`](crate::Explorer) knows `CELLS`. Methods with state per
+//! cell (HEDAC's field, cu_bso's tables) carry their own capacity and read a map larger
+//! than it as having no such cells (never a panic).
 
 use core::fmt;
 use core::str::FromStr;
@@ -11,9 +18,9 @@ use crate::stop::StopReason;
 
 pub use crate::error::ParamError;
 use crate::grid::Cell;
-use crate::search::{Bfs, Blocking, PathRule, Width, first_step};
+use crate::search::{BfsView, Blocking, PathRule, Width, first_step};
 use crate::sense::AgentId;
-use crate::team::Team;
+use crate::team::TeamView;
 
 pub mod cu_bso;
 pub mod cu_jgr;
@@ -33,8 +40,9 @@ pub use flood_fill::FloodFill;
 pub use hedac::{FieldNum, Hedac};
 pub use nf::Nf;
 
-/// An exploration method: goal assignment and the choice of each agent's next cell.
-pub trait Method<const CELLS: usize, const AGENTS: usize, W: Width = u16> {
+/// An exploration method: goal assignment and the choice of each agent's next cell, for teams
+/// of up to `AGENTS` agents, searching with distances of width `W`.
+pub trait Method<const AGENTS: usize, W: Width = u16> {
     /// Which of the built-in methods this is; `None` (the default) for a method defined
     /// elsewhere (`core/examples/custom_method.rs`).
     fn kind(&self) -> Option<MethodKind> {
@@ -59,13 +67,13 @@ pub trait Method<const CELLS: usize, const AGENTS: usize, W: Width = u16> {
     }
 
     /// Called once at the start of every round, before any agent moves.
-    fn begin_round(&mut self, team: &Team<CELLS, AGENTS>) {
+    fn begin_round(&mut self, team: &TeamView<AGENTS>) {
         let _ = team;
     }
 
     /// Assigns goals: once with `initial = true` after the first sensing, then at the end of
     /// every round.
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool);
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool);
 
     /// The path rule of a goal-based method: its agents walk the shortest path to their goal
     /// that this rule picks (docs/model.md §3). Rule SNEW unless the method says otherwise.
@@ -79,9 +87,9 @@ pub trait Method<const CELLS: usize, const AGENTS: usize, W: Width = u16> {
     /// method is its assignment and its path rule and nothing else.
     fn next_cell(
         &mut self,
-        team: &Team<CELLS, AGENTS>,
+        team: &TeamView<AGENTS>,
         agent: AgentId,
-        bfs: &mut Bfs<CELLS, W>,
+        bfs: &mut BfsView<'_, W>,
     ) -> Option<Cell> {
         goal_step(team, agent, bfs, self.path_rule())
     }
@@ -124,10 +132,10 @@ impl StopPolicy {
 
 /// The first step on the `rule` path from `agent` to its goal, on the planning grid where
 /// other agents block (docs/model.md §3).
-pub fn goal_step<const CELLS: usize, const AGENTS: usize, W: Width>(
-    team: &Team<CELLS, AGENTS>,
+pub fn goal_step<const AGENTS: usize, W: Width>(
+    team: &TeamView<AGENTS>,
     agent: AgentId,
-    bfs: &mut Bfs<CELLS, W>,
+    bfs: &mut BfsView<'_, W>,
     rule: PathRule,
 ) -> Option<Cell> {
     let start = team.position(agent);
@@ -370,32 +378,32 @@ macro_rules! dispatch {
     };
 }
 
-impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng, W: Width> Method<CELLS, AGENTS, W>
+impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng, W: Width> Method<AGENTS, W>
     for AnyMethod<CELLS, AGENTS, R>
 {
     fn kind(&self) -> Option<MethodKind> {
-        dispatch!(self, m => Method::<CELLS, AGENTS, W>::kind(m))
+        dispatch!(self, m => Method::<AGENTS, W>::kind(m))
     }
 
-    fn begin_round(&mut self, team: &Team<CELLS, AGENTS>) {
-        dispatch!(self, m => Method::<CELLS, AGENTS, W>::begin_round(m, team))
+    fn begin_round(&mut self, team: &TeamView<AGENTS>) {
+        dispatch!(self, m => Method::<AGENTS, W>::begin_round(m, team))
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         dispatch!(self, m => m.assign(team, bfs, initial))
     }
 
     fn next_cell(
         &mut self,
-        team: &Team<CELLS, AGENTS>,
+        team: &TeamView<AGENTS>,
         agent: AgentId,
-        bfs: &mut Bfs<CELLS, W>,
+        bfs: &mut BfsView<'_, W>,
     ) -> Option<Cell> {
         dispatch!(self, m => m.next_cell(team, agent, bfs))
     }
 
     fn stop_policy(&self) -> StopPolicy {
-        dispatch!(self, m => Method::<CELLS, AGENTS, W>::stop_policy(m))
+        dispatch!(self, m => Method::<AGENTS, W>::stop_policy(m))
     }
 }
 

@@ -6,10 +6,10 @@
 use core::ops::Range;
 
 use crate::grid::Cell;
-use crate::map::KnownMap;
+use crate::map::KnownMapView;
 use crate::methods::{Method, MethodKind};
-use crate::search::{Bfs, Blocking, PathRule, Width};
-use crate::team::Team;
+use crate::search::{BfsView, Blocking, PathRule, Width};
+use crate::team::TeamView;
 
 /// Nearest frontier.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -30,9 +30,9 @@ pub(crate) struct Nearest {
 /// distance of a cell that `accept` takes; `bfs` then holds the distances up to it. The same
 /// cells, first and count as scanning every cell of the map in row-major order after a full
 /// search, since every cell at that distance has been reached.
-pub(crate) fn nearest<const CELLS: usize, W: Width>(
-    map: &KnownMap<CELLS>,
-    bfs: &mut Bfs<CELLS, W>,
+pub(crate) fn nearest<W: Width>(
+    map: &KnownMapView,
+    bfs: &mut BfsView<'_, W>,
     at: Cell,
     blocking: Blocking,
     accept: impl Fn(Cell) -> bool,
@@ -53,12 +53,12 @@ pub(crate) fn nearest<const CELLS: usize, W: Width>(
     })
 }
 
-impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W> for Nf {
+impl<const AGENTS: usize, W: Width> Method<AGENTS, W> for Nf {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::Nf)
     }
 
-    fn assign(&mut self, team: &mut Team<CELLS, AGENTS>, bfs: &mut Bfs<CELLS, W>, initial: bool) {
+    fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
@@ -92,6 +92,8 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<CELLS, AGENTS, W>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::search::Bfs;
+    use crate::team::Team;
     use crate::team::team_from_ascii;
 
     fn goals(text: &str, initial: bool, set: &[(usize, (usize, usize))]) -> [(usize, usize); 2] {
@@ -100,8 +102,8 @@ mod tests {
         for &(i, (r, c)) in set {
             team.set_goal(i, d.cell(r, c).unwrap());
         }
-        let mut bfs = Bfs::new();
-        Method::<64, 2>::assign(&mut Nf, &mut team, &mut bfs, initial);
+        let mut bfs: Bfs<64> = Bfs::new();
+        Method::<2>::assign(&mut Nf, &mut team, &mut bfs.view(), initial);
         let g = team.goals();
         [d.coords(g[0]), d.coords(*g.get(1).unwrap_or(&g[0]))]
     }

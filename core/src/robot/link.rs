@@ -44,7 +44,7 @@
 use heapless::Vec;
 
 use crate::grid::{Cell, Dims, Terrain};
-use crate::map::KnownMap;
+use crate::map::KnownMapView;
 use crate::methods::Method;
 use crate::search::Width;
 use crate::sense::AgentId;
@@ -154,7 +154,7 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
 
     /// True if a digest or a catch-up answer waits to be sent for a robot whose map is `map`
     /// (a digest asked for is only due while the map is incomplete).
-    pub fn has_pending<const CELLS: usize>(&self, map: &KnownMap<CELLS>) -> bool {
+    pub fn has_pending(&self, map: &KnownMapView) -> bool {
         (self.ask && !map.is_complete()) || self.digest.is_some() || !self.answer.is_empty()
     }
 
@@ -164,10 +164,10 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
     // Not inlined: a firmware holds the robot, its link and its inbox in one frame, which
     // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
     #[inline(never)]
-    pub fn send<const CELLS: usize>(
+    pub fn send(
         &mut self,
         report: Option<&Report>,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         mut emit: impl FnMut(&[u8]),
     ) -> Result<(), EncodeError> {
         let mut out = [0u8; MAX_BATCH];
@@ -249,12 +249,7 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
     // Not inlined: a firmware holds the robot, its link and its inbox in one frame, which
     // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
     #[inline(never)]
-    pub fn receive<
-        const CELLS: usize,
-        const AGENTS: usize,
-        M: Method<CELLS, AGENTS, SW>,
-        SW: Width,
-    >(
+    pub fn receive<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, SW>, SW: Width>(
         &mut self,
         frame: &[u8],
         robot: &mut Robot<CELLS, AGENTS, M, SW>,

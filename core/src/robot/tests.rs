@@ -46,7 +46,7 @@ fn snapshot(cells: &[Cell]) -> [Cell; A] {
 
 /// Runs the team planner and every robot with every report delivered, and checks that
 /// positions, goals, rounds, cost and the stop reason are the same.
-fn same_as_team<M: Method<C, A> + Clone>(grid: &Grid<C>, starts: &[Cell], method: M) {
+fn same_as_team<M: Method<A> + Clone>(grid: &Grid<C>, starts: &[Cell], method: M) {
     let config = Config::default();
     let mut team: Explorer<C, A, M> = Explorer::new(grid, starts, method.clone(), config).unwrap();
     let mut w = grid.clone();

@@ -1,6 +1,6 @@
 //! Map knowledge on the wire: a set of cells with their known values, packed 2 bits per cell
 //! over a window or run-length encoded, whichever is smaller; the robot's "dirty since the
-//! last frame" bitset; and merging a received delta into a [`KnownMap`].
+//! last frame" bitset; and merging a received delta into a [`KnownMap`](crate::map::KnownMap).
 //!
 //! Two encodings (docs/wire-format.md §4):
 //!
@@ -14,7 +14,7 @@
 //! keeps its own value and the conflict is counted.
 
 use crate::grid::{Cell, Dims, Terrain};
-use crate::map::{Knowledge, KnownMap};
+use crate::map::{Knowledge, KnownMapView};
 
 use super::DecodeError;
 
@@ -141,12 +141,7 @@ impl<const WORDS: usize> DirtySet<WORDS> {
 
     /// Records `t` on `c` in `map` and, if the cell was unknown, marks it. Returns whether
     /// it was new.
-    pub fn learn<const CELLS: usize>(
-        &mut self,
-        map: &mut KnownMap<CELLS>,
-        c: Cell,
-        t: Terrain,
-    ) -> bool {
+    pub fn learn(&mut self, map: &mut KnownMapView, c: Cell, t: Terrain) -> bool {
         let new = map.learn(c, t);
         if new {
             self.mark(c);
@@ -156,11 +151,7 @@ impl<const WORDS: usize> DirtySet<WORDS> {
 
     /// Marks every cell known in `after` but unknown in `before` (two snapshots of one
     /// robot's map, e.g. around a planner step); returns how many were marked.
-    pub fn mark_changes<const CELLS: usize>(
-        &mut self,
-        before: &KnownMap<CELLS>,
-        after: &KnownMap<CELLS>,
-    ) -> usize {
+    pub fn mark_changes(&mut self, before: &KnownMapView, after: &KnownMapView) -> usize {
         let mut n = 0;
         for c in after.dims().cells() {
             if before.is_unknown(c) && !after.is_unknown(c) && self.mark(c) {
@@ -417,8 +408,8 @@ impl Sizes {
 /// returns the sizes and `end`, one past the last cell looked at. The cells of `dirty`
 /// below `end` are the ones to send (those `map` does not know are skipped, and may be
 /// dropped from the set); the cells from `end` on are left for a later message.
-pub fn measure<const CELLS: usize, const W: usize>(
-    map: &KnownMap<CELLS>,
+pub fn measure<const W: usize>(
+    map: &KnownMapView,
     dirty: &DirtySet<W>,
     budget: usize,
 ) -> (Sizes, usize) {
@@ -456,7 +447,7 @@ pub fn measure<const CELLS: usize, const W: usize>(
     (s, dirty.capacity())
 }
 
-fn known<const CELLS: usize>(map: &KnownMap<CELLS>, i: usize) -> Option<bool> {
+fn known(map: &KnownMapView, i: usize) -> Option<bool> {
     let c = map.dims().cell_at(i)?;
     match map.knowledge(c) {
         Knowledge::Unknown => None,
@@ -467,8 +458,8 @@ fn known<const CELLS: usize>(map: &KnownMap<CELLS>, i: usize) -> Option<bool> {
 
 /// Encodes the cells of `dirty` below `end` that `map` knows with `packing` into `out`;
 /// returns the delta, borrowing `out`, or `None` if `out` is too small.
-pub fn write<'o, const CELLS: usize, const W: usize>(
-    map: &KnownMap<CELLS>,
+pub fn write<'o, const W: usize>(
+    map: &KnownMapView,
     dirty: &DirtySet<W>,
     end: usize,
     packing: Packing,
@@ -546,14 +537,14 @@ pub struct Applied {
 }
 
 /// Merges `delta` into `map`: fills the cells `map` does not know, keeps the others.
-pub fn apply<const CELLS: usize>(map: &mut KnownMap<CELLS>, delta: &Delta<'_>) -> Applied {
+pub fn apply(map: &mut KnownMapView, delta: &Delta<'_>) -> Applied {
     merge(map, delta, |_| {})
 }
 
 /// As [`apply`], and marks each newly learned cell in `relay` (so the robot can pass on
 /// what it heard).
-pub fn apply_and_mark<const CELLS: usize, const W: usize>(
-    map: &mut KnownMap<CELLS>,
+pub fn apply_and_mark<const W: usize>(
+    map: &mut KnownMapView,
     delta: &Delta<'_>,
     relay: &mut DirtySet<W>,
 ) -> Applied {
@@ -562,11 +553,7 @@ pub fn apply_and_mark<const CELLS: usize, const W: usize>(
     })
 }
 
-fn merge<const CELLS: usize>(
-    map: &mut KnownMap<CELLS>,
-    delta: &Delta<'_>,
-    mut on_learn: impl FnMut(Cell),
-) -> Applied {
+fn merge(map: &mut KnownMapView, delta: &Delta<'_>, mut on_learn: impl FnMut(Cell)) -> Applied {
     let mut a = Applied::default();
     let dims = map.dims();
     for (c, t) in delta.cells() {
@@ -590,6 +577,7 @@ fn merge<const CELLS: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::map::KnownMap;
 
     fn setup() -> (KnownMap<225>, DirtySet<8>) {
         let d = Dims::new(15, 15).unwrap();

@@ -10,7 +10,7 @@
 //! [`Message::CatchUp`]: super::Message::CatchUp
 
 use crate::grid::{Cell, Dims};
-use crate::map::{Knowledge, KnownMap};
+use crate::map::{Knowledge, KnownMapView};
 
 use super::frame::CRC16;
 use super::{DecodeError, DirtySet};
@@ -50,7 +50,7 @@ impl Entry {
     }
 
     /// The block of `map`.
-    pub fn of<const CELLS: usize>(map: &KnownMap<CELLS>, b: usize) -> Entry {
+    pub fn of(map: &KnownMapView, b: usize) -> Entry {
         let dims = map.dims();
         let mut packed = [0u8; BLOCK_CELLS / 4];
         let mut known = 0u16;
@@ -133,11 +133,7 @@ impl<'a> Digest<'a> {
 
 /// Writes the entries of `map`'s blocks from `first` into `out`, as many as fit in `out` and
 /// in the map; returns the digest.
-pub fn write<'o, const CELLS: usize>(
-    map: &KnownMap<CELLS>,
-    first: usize,
-    out: &'o mut [u8],
-) -> Digest<'o> {
+pub fn write<'o>(map: &KnownMapView, first: usize, out: &'o mut [u8]) -> Digest<'o> {
     let n = blocks(map.dims())
         .saturating_sub(first)
         .min(out.len() / ENTRY_LEN);
@@ -153,8 +149,8 @@ pub fn write<'o, const CELLS: usize>(
 /// The catch-up answer to a teammate's digest: marks in `out` the known interior cells of
 /// every block where `map` knows something, the teammate does not know the whole block, and
 /// the two entries differ. Returns the number of blocks selected.
-pub fn select<const CELLS: usize, const W: usize>(
-    map: &KnownMap<CELLS>,
+pub fn select<const W: usize>(
+    map: &KnownMapView,
     theirs: &Digest<'_>,
     out: &mut DirtySet<W>,
 ) -> usize {
@@ -190,6 +186,7 @@ fn ring_cells(dims: Dims, b: usize) -> usize {
 mod tests {
     use super::*;
     use crate::grid::Terrain;
+    use crate::map::KnownMap;
 
     #[test]
     fn digest_of_15x15() {

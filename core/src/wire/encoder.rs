@@ -10,7 +10,7 @@
 //! [`MAX_BATCH`] bytes; a shorter one is [`EncodeError::BufferTooSmall`].
 
 use crate::grid::Dims;
-use crate::map::KnownMap;
+use crate::map::KnownMapView;
 
 use super::delta::{self, DirtySet};
 use super::digest::{self, ENTRY_LEN};
@@ -163,11 +163,11 @@ impl Encoder {
     /// An [`Message::Update`]: `state` and as many of `dirty`'s cells as fit in one body,
     /// which leave `dirty` (the rest stay for the next update). Cells of `dirty` that `map`
     /// does not know are dropped from it.
-    pub fn encode_update<'o, const CELLS: usize, const W: usize>(
+    pub fn encode_update<'o, const W: usize>(
         &mut self,
         round: u16,
         state: State,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         dirty: &mut DirtySet<W>,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
@@ -176,11 +176,11 @@ impl Encoder {
 
     /// A [`Message::Final`]: as [`encode_update`](Self::encode_update), for the sender's last
     /// turn.
-    pub fn encode_final<'o, const CELLS: usize, const W: usize>(
+    pub fn encode_final<'o, const W: usize>(
         &mut self,
         round: u16,
         state: State,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         dirty: &mut DirtySet<W>,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
@@ -189,22 +189,22 @@ impl Encoder {
 
     /// A [`Message::CatchUp`] for robot `to`: as many of `pending`'s cells (from
     /// [`digest::select`]) as fit in one body, which leave `pending`.
-    pub fn encode_catch_up<'o, const CELLS: usize, const W: usize>(
+    pub fn encode_catch_up<'o, const W: usize>(
         &mut self,
         round: u16,
         to: u8,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         pending: &mut DirtySet<W>,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
         self.encode_cells(round, Cells::CatchUp(to), map, pending, out)
     }
 
-    fn encode_cells<'o, const CELLS: usize, const W: usize>(
+    fn encode_cells<'o, const W: usize>(
         &mut self,
         round: u16,
         kind: Cells,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         dirty: &mut DirtySet<W>,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
@@ -231,11 +231,11 @@ impl Encoder {
     /// A [`Message::Digest`] of `map`'s blocks from `first`, as many as fit in one body.
     /// Returns the frames and the first block not covered (`None` when the digest reached
     /// the map's last block).
-    pub fn encode_digest<'o, const CELLS: usize>(
+    pub fn encode_digest<'o>(
         &mut self,
         round: u16,
         state: State,
-        map: &KnownMap<CELLS>,
+        map: &KnownMapView,
         first: usize,
         out: &'o mut [u8],
     ) -> Result<(Frames<'o>, Option<usize>), EncodeError> {
@@ -274,6 +274,7 @@ fn check_state(state: Option<State>, dims: Dims) -> Result<(), EncodeError> {
 mod tests {
     use super::*;
     use crate::grid::Terrain;
+    use crate::map::KnownMap;
 
     #[test]
     fn a_full_15x15_map_fits_one_body() {

@@ -14,7 +14,7 @@ use super::view::show;
 use super::{Faults, Record, RunResult, SimError};
 
 #[allow(clippy::too_many_arguments, reason = "the run's parts, passed once")]
-pub(super) fn drive<const C: usize, const A: usize, M: Method<C, A>>(
+pub(super) fn drive<const C: usize, const A: usize, M: Method<A>>(
     mut grid: Grid<C>,
     starts: &[Cell],
     method: M,

@@ -64,7 +64,7 @@ pub struct RoundState {
     pub goals: Option<Vec<(usize, usize)>>,
 }
 
-pub(super) fn state_of<const C: usize, const A: usize, M: Method<C, A>>(
+pub(super) fn state_of<const C: usize, const A: usize, M: Method<A>>(
     ex: &Explorer<C, A, M>,
     truth: &Grid<C>,
 ) -> RoundState {
@@ -81,7 +81,7 @@ pub(super) fn state_of<const C: usize, const A: usize, M: Method<C, A>>(
     }
 }
 
-pub(super) fn show<const C: usize, const A: usize, M: Method<C, A>>(
+pub(super) fn show<const C: usize, const A: usize, M: Method<A>>(
     hook: &mut RoundHook<'_>,
     ex: &Explorer<C, A, M>,
     truth: &Grid<C>,
@@ -98,7 +98,7 @@ pub(super) fn show<const C: usize, const A: usize, M: Method<C, A>>(
 
 /// A picture of the known map: `#` wall, `.` free, `?` unknown, agents as `0-9a-zA-Z`,
 /// goals as `*`, with the round's coverage.
-pub fn render<const C: usize, const A: usize, M: Method<C, A>>(
+pub fn render<const C: usize, const A: usize, M: Method<A>>(
     ex: &Explorer<C, A, M>,
     truth: &Grid<C>,
 ) -> String {
