@@ -185,6 +185,31 @@ mod tests {
     }
 
     #[test]
+    fn one_method_plans_alike_on_teams_of_any_capacity() {
+        // The same picture held at map capacities 40, 128 and 441, with search scratch of
+        // other capacities (in bytes for the smallest): the views erase the capacity, so the
+        // one implementation gives the same goals and the same first steps.
+        let text = "##########\n#1.?.0.?.#\n#..#.?#..#\n##########";
+        let mut small: Team<40, 2> = team_from_ascii(text, 2);
+        let mut mid: Team<128, 2> = team_from_ascii(text, 2);
+        let mut large: Team<441, 2> = team_from_ascii(text, 2);
+        let mut m = CuNew::default();
+        Method::<2, u8>::assign(&mut m, &mut small, &mut Bfs::<40, u8>::new().view(), true);
+        Method::<2>::assign(&mut m, &mut mid, &mut Bfs::<200>::new().view(), true);
+        Method::<2>::assign(&mut m, &mut large, &mut Bfs::<441>::new().view(), true);
+        assert_eq!(small.goals(), mid.goals());
+        assert_eq!(large.goals(), mid.goals());
+        for agent in 0..2 {
+            let step = |team: &TeamView<2>| {
+                Method::<2>::next_cell(&mut m.clone(), team, agent, &mut Bfs::<441>::new().view())
+            };
+            assert_eq!(step(&small), step(&mid));
+            assert_eq!(step(&large), step(&mid));
+            assert!(step(&mid).is_some());
+        }
+    }
+
+    #[test]
     fn ties_go_to_the_best_normalised_score() {
         // Agent 0 at (1,5): (1,3) and (1,7) are both 2 away. mnm over the whole team:
         // (1,3) -> 2 + 2 = 4, (1,7) -> 2 + 6 = 8; the path Unex sums are 3 and 3.
