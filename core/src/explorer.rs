@@ -200,6 +200,9 @@ pub struct Explorer<const CELLS: usize, const AGENTS: usize, M, S: Width = u16> 
     moved_in_round: usize,
     idle_rounds: u32,
     begun: bool,
+    /// A robot's replica that ends each round at the first turn of the next one
+    /// ([`defer_round_end`](Explorer::defer_round_end)).
+    defer_round_end: bool,
     stop: Option<StopReason>,
 }
 
@@ -247,6 +250,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
                 active: Vec::new(),
                 range: DEFAULT_VIEW_RANGE,
                 zone: None,
+                planned: u64::MAX,
             },
             method,
             bfs: Bfs::new(),
@@ -264,6 +268,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             moved_in_round: 0,
             idle_rounds: 0,
             begun: false,
+            defer_round_end: false,
             stop: Some(StopReason::RoundLimit),
         }
     }
@@ -353,6 +358,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         team.goals.clear();
         team.active.clear();
         team.zone = None;
+        team.planned = u64::MAX;
         self.pending.clear();
         for &c in starts {
             // Capacity was checked above.
@@ -379,6 +385,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         self.moved_in_round = 0;
         self.idle_rounds = 0;
         self.begun = false;
+        self.defer_round_end = false;
         self.stop = None;
         Ok(())
     }
@@ -450,6 +457,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     /// implementation behind [`step_agent`](Self::step_agent) and
     /// [`step_reported`](Self::step_reported).
     fn turn<W: World>(&mut self, world: &mut W, how: Turn<'_>) -> Result<Step, W::Error> {
+        self.end_deferred_round();
         if let Some(r) = self.stop {
             return Ok(Step::Finished(r));
         }
@@ -550,8 +558,8 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             }
         }
         self.next_agent += 1;
-        if self.next_agent == self.team.len() {
-            self.end_round();
+        if self.next_agent == self.team.len() && !self.defer_round_end {
+            self.end_round(core::iter::empty());
         }
         sensed.map(|()| step)
     }
@@ -575,13 +583,22 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         None
     }
 
-    fn end_round(&mut self) {
+    /// Ends the round: `goals` first (goals the agents chose elsewhere, see
+    /// [`end_deferred_round_with`](Self::end_deferred_round_with)), then the assignment, the
+    /// idle rule and the cycle watch.
+    fn end_round(&mut self, goals: impl IntoIterator<Item = (AgentId, Cell)>) {
         self.next_agent = 0;
         self.in_round = false;
-        self.method
-            .assign(&mut self.team, &mut self.bfs.view(), false);
         let unknown = self.team.map.unknown_count();
         let learned = unknown < self.unknown_before;
+        // The state the round ended in, for the cycle watch: the positions now and the goals
+        // followed in the round (which, with the map unchanged, determine every later round).
+        let state = (!learned && self.moved_in_round > 0).then(|| state_hash(&self.team));
+        for (agent, goal) in goals {
+            let _ = self.set_reported_goal(agent, goal);
+        }
+        self.method
+            .assign(&mut self.team, &mut self.bfs.view(), false);
         if learned {
             self.last_progress = self.rounds;
             self.unknown_before = unknown;
@@ -596,10 +613,11 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
                 return;
             }
         }
-        if learned || self.moved_in_round == 0 {
+        let Some(h) = state else {
             self.cycle.restart(None);
-        } else {
-            let h = state_hash(&self.team);
+            return;
+        };
+        {
             if self.cycle.see(h) {
                 // The same positions and goals on an unchanged map: the run would repeat
                 // itself for ever. One agent gives way for a round, a different one each time.
@@ -693,7 +711,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             if let Step::Finished(r) = self.step_agent(world)? {
                 return Ok(Some(r));
             }
-            if !self.in_round {
+            if !self.in_round || self.next_agent >= self.team.len() {
                 return Ok(self.stop);
             }
         }
@@ -844,6 +862,60 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         if !active {
             self.set_pending(agent, None);
         }
+        true
+    }
+
+    /// Which agents the coming assignments plan, bit `i` for agent `i` (agents from 64 on
+    /// are always planned): `u64::MAX`, every agent, on the team planner and by default. A
+    /// robot's replica plans only itself and the teammates before it whose goals it has not
+    /// heard ([`TeamView::is_planned`](crate::team::TeamView::is_planned)); the others keep the goals they have, and their
+    /// reports bring the goals they chose. Only a method that
+    /// [`plans_in_order`](crate::Method::plans_in_order) honours it.
+    pub fn set_planned(&mut self, mask: u64) {
+        self.team.planned = mask;
+    }
+
+    /// Whether the round's end (the assignment, the idle rule, the cycle watch) waits for the
+    /// first turn of the next round, or [`end_deferred_round`](Self::end_deferred_round),
+    /// instead of following the last agent's turn at once; off by default and after a reset.
+    /// For the replica of the robot last in the team's order, whose own turn ends each
+    /// round: deferred, the round ends when the goals its teammates chose there have been
+    /// heard (see [`set_planned`](Self::set_planned)). The decisions are the same either way.
+    pub fn defer_round_end(&mut self, defer: bool) {
+        self.defer_round_end = defer;
+        if !defer {
+            self.end_deferred_round();
+        }
+    }
+
+    /// Ends the round now if its last agent has played and its end was deferred.
+    pub fn end_deferred_round(&mut self) {
+        self.end_deferred_round_with(core::iter::empty());
+    }
+
+    /// [`end_deferred_round`](Self::end_deferred_round), with `goals` that agents chose
+    /// elsewhere at this round's end, as [`set_reported_goal`](Self::set_reported_goal)
+    /// sets them: after the cycle watch has taken the state the round ended in, before the
+    /// assignment, so that it plans the agents `set_planned` leaves to it around them. A
+    /// robot's replica takes the goals its teammates before it reported with their next
+    /// turns this way.
+    pub fn end_deferred_round_with(&mut self, goals: impl IntoIterator<Item = (AgentId, Cell)>) {
+        if self.stop.is_none() && self.in_round && self.next_agent >= self.team.len() {
+            self.end_round(goals);
+        }
+    }
+
+    /// Sets `agent`'s goal to the one it reported, without marking the round as changed: a
+    /// goal is the agent's own choice, which the team planner's idle rule does not count
+    /// either. Also how a robot's replica takes, before the assignment at the end of a round,
+    /// the goals the teammates before it chose there (see [`set_planned`](Self::set_planned)).
+    /// False, and nothing changes, for an agent the team does not have, a goal outside the
+    /// map, or an agent that does not work.
+    pub fn set_reported_goal(&mut self, agent: AgentId, goal: Cell) -> bool {
+        if goal.index() >= self.team.dims().len() || !self.team.is_active(agent) {
+            return false;
+        }
+        self.team.set_goal(agent, goal);
         true
     }
 

@@ -195,35 +195,38 @@ impl Unknowns {
     fn around(map: &KnownMapView, at: Cell, radius: usize) -> Self {
         let dims = map.dims();
         let (r, c) = dims.coords(at);
-        let mut u = Unknowns {
-            top: r.saturating_sub(radius),
-            left: c.saturating_sub(radius),
-            side: NonZeroUsize::MIN.saturating_add(2 * radius),
-            bits: 0,
-        };
-        let bits = u
-            .cells(dims)
-            .filter(|&(_, cell)| map.is_unknown(cell))
-            .fold(0u128, |b, (k, _)| b | 1 << k);
-        u.bits = bits;
-        u
-    }
-
-    fn cells(&self, dims: Dims) -> impl Iterator<Item = (usize, Cell)> + '_ {
-        let side = self.side;
-        (0..side.get() * side.get()).filter_map(move |k| {
-            // Divisions by a `NonZeroUsize`: no division-by-zero check.
-            let cell = dims.cell(self.top + k / side, self.left + k % side)?;
-            Some((k, cell))
-        })
-    }
-
-    fn learned(&self, map: &KnownMapView) -> Patch {
-        let mut out = Patch::at(map.dims(), self.top, self.left);
-        for (k, cell) in self.cells(map.dims()) {
-            if self.bits & (1 << k) == 0 {
-                continue;
+        let (top, left) = (r.saturating_sub(radius), c.saturating_sub(radius));
+        let side = NonZeroUsize::MIN.saturating_add(2 * radius);
+        let mut bits = 0u128;
+        let mut k = 0;
+        for row in top..top + side.get() {
+            for col in left..left + side.get() {
+                if dims.cell(row, col).is_some_and(|cell| map.is_unknown(cell)) {
+                    bits |= 1 << k;
+                }
+                k += 1;
             }
+        }
+        Unknowns {
+            top,
+            left,
+            side,
+            bits,
+        }
+    }
+
+    /// The cells of the square that were unknown and are known now, with their value.
+    fn learned(&self, map: &KnownMapView) -> Patch {
+        let dims = map.dims();
+        let mut out = Patch::at(dims, self.top, self.left);
+        let mut rest = self.bits;
+        while rest != 0 {
+            let k = rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            // Divisions by a `NonZeroUsize`: no division-by-zero check.
+            let Some(cell) = dims.cell(self.top + k / self.side, self.left + k % self.side) else {
+                continue;
+            };
             let t = match map.knowledge(cell) {
                 Knowledge::Unknown => continue,
                 Knowledge::Free => Terrain::Free,
@@ -314,6 +317,11 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
                 standing: Standing::Heard,
             });
         }
+        // With a method that plans in order, the replica ends each round in the robot's
+        // catch-up, once the goals its teammates before it chose there have come with their
+        // reports (docs/decentralized.md §4).
+        self.replica
+            .defer_round_end(self.replica.method().plans_in_order());
         self.me = me;
         self.expiry = robot.expiry.max(1);
         self.round = 0;
@@ -367,7 +375,14 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             last = Some((rep.round, rep.sender, k));
             self.absorb(rep);
         }
+        // With a method that plans in order, the replica takes the goals that the teammates
+        // before this robot chose at the end of the last round (or in the initial
+        // assignment) and plans only its own.
+        self.plan_alone(inbox);
         if self.phase == Phase::Started {
+            for (j, goal) in self.chosen_before(inbox) {
+                let _ = self.replica.set_reported_goal(j, goal);
+            }
             self.replica.begin_known();
             self.phase = Phase::Running;
         }
@@ -375,20 +390,35 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             return;
         }
         let (me, round, agents) = (self.me, self.round, self.roster.len());
-        let after = (me + 1..agents).filter_map(|j| Some((round.checked_sub(1)?, j)));
-        let before = (0..me).map(|j| (round, j));
-        for (round, j) in after.filter(|&(r, _)| r >= 1).chain(before) {
-            let rep = inbox.iter().find(|r| r.sender == j && r.round == round);
-            if self.replica.stop_reason().is_some() {
-                if let Some(rep) = rep {
-                    self.absorb(rep);
-                }
-                continue;
+        for j in me + 1..agents {
+            match round.checked_sub(1).filter(|&r| r >= 1) {
+                Some(r) => self.play(inbox, r, j),
+                None => break,
             }
-            match rep {
-                Some(rep) => self.heard_turn(rep),
-                None => self.unheard_turn(round, j),
+        }
+        // The last round ends here on a replica that defers it (every robot's, with a method
+        // that plans in order): after the teammates' turns, with the goals those before this
+        // robot chose.
+        let chosen = self.chosen_before(inbox);
+        self.replica.end_deferred_round_with(chosen);
+        for j in 0..me {
+            self.play(inbox, round, j);
+        }
+        self.replica.set_planned(u64::MAX);
+    }
+
+    /// Teammate `j`'s turn of `round`: from its report if it came, else unheard.
+    fn play(&mut self, inbox: &[Report], round: u32, j: AgentId) {
+        let rep = inbox.iter().find(|r| r.sender == j && r.round == round);
+        if self.replica.stop_reason().is_some() {
+            if let Some(rep) = rep {
+                self.absorb(rep);
             }
+            return;
+        }
+        match rep {
+            Some(rep) => self.heard_turn(rep),
+            None => self.unheard_turn(round, j),
         }
     }
 
@@ -490,6 +520,44 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
                 == Some(k)
     }
 
+    /// The goals that the teammates before this robot chose at the end of the last round (or
+    /// in the initial assignment) and reported with this round's turns; none for a method
+    /// that does not plan in order.
+    fn chosen_before<'a>(
+        &self,
+        inbox: &'a [Report],
+    ) -> impl Iterator<Item = (AgentId, Cell)> + use<'a, CELLS, AGENTS, M, S> {
+        let (me, round) = (self.me, self.round);
+        let in_order = self.replica.method().plans_in_order();
+        inbox
+            .iter()
+            .filter(move |r| in_order && r.sender < me && r.round == round && !r.done)
+            .map(|r| (r.sender, r.goal))
+    }
+
+    /// Sets the replica up for an assignment at the end of the last round: the teammates
+    /// before this robot chose their goals there and report them with this round's turns,
+    /// so with a method that plans in order ([`Method::plans_in_order`]) the replica plans
+    /// only its own goal and those of the teammates before it it has not heard, and takes
+    /// the others' from their reports ([`chosen_before`](Self::chosen_before);
+    /// docs/decentralized.md §4). [`catch_up`](Self::catch_up) plans every agent again when
+    /// it is done.
+    fn plan_alone(&mut self, inbox: &[Report]) {
+        if !matches!(self.phase, Phase::Started | Phase::Running)
+            || !self.replica.method().plans_in_order()
+        {
+            return;
+        }
+        let mut mask = if self.me < 64 { 1u64 << self.me } else { 0 };
+        for j in 0..self.me.min(64) {
+            let heard = self.chosen_before(inbox).any(|(s, _)| s == j);
+            if !heard {
+                mask |= 1u64 << j;
+            }
+        }
+        self.replica.set_planned(mask);
+    }
+
     /// A teammate's turn, as it reported it.
     fn heard_turn(&mut self, rep: &Report) {
         let j = rep.sender;
@@ -502,12 +570,16 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         }
         self.stats.reports_heard += 1;
         let from = self.replica.team().position(j);
-        // Heard again, it works and holds the goal it follows.
+        // Heard again, it works and holds the goal it follows. The goal is its own choice:
+        // a goal that differs from the one on the replica (which did not plan it) does not
+        // make the round a changed one; coming back to work does.
+        self.replica.set_reported_goal(j, rep.goal);
         self.replica.place_agent(j, from, rep.goal, true);
         if let Some(m) = self.roster.get_mut(j) {
             m.standing = Standing::Heard;
         }
-        self.refresh(from);
+        // Occupancy: the turn moves the agent on the replica's map; `from` and `rep.pos` are
+        // set from the roster after it.
         match self
             .replica
             .step_reported(Some((rep.pos, &rep.learned)), self.replan)
@@ -521,7 +593,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             Step::Moved { .. } | Step::Stayed { .. } => {}
         }
         self.refresh(from);
-        self.refresh(rep.pos);
+        if rep.pos != from {
+            self.refresh(rep.pos);
+        }
         self.note(rep);
     }
 
@@ -590,7 +664,8 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
                 Standing::Heard
             };
         }
-        self.refresh(rep.pos);
+        // No refresh of `rep.pos`: both callers have refreshed it, and a sender that is
+        // done blocks its cell as one that is heard does.
     }
 
     /// Sets the occupancy of `cell` on the replica: held by this robot or by a teammate that

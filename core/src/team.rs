@@ -25,6 +25,9 @@ pub struct TeamInner<const AGENTS: usize, S: ?Sized> {
     pub(crate) range: u8,
     /// A robot's own zone on its replica (docs/decentralized.md §12); `None` for the team.
     pub(crate) zone: Option<Zone<AGENTS>>,
+    /// Bit `i`: the coming assignment plans agent `i` ([`TeamView::is_planned`]); every bit is
+    /// set except on a robot's replica while it plans only its own goal.
+    pub(crate) planned: u64,
     // Last, so that the map's storage can be unsized.
     pub(crate) map: KnownMapInner<S>,
 }
@@ -174,6 +177,16 @@ impl<const AGENTS: usize> TeamView<AGENTS> {
         self.range
     }
 
+    /// True if the coming assignment plans `agent`: always on the team planner. On a robot's
+    /// replica, for a method whose agents are planned in order
+    /// ([`Method::plans_in_order`](crate::Method::plans_in_order)), only the robot itself and
+    /// the teammates before it whose goals for this round it has not heard
+    /// (docs/decentralized.md §4). A method that honours it leaves the goal of an agent it
+    /// does not plan as it is. Agents from index 64 on are always planned.
+    pub fn is_planned(&self, agent: AgentId) -> bool {
+        agent >= 64 || self.planned >> agent & 1 == 1
+    }
+
     /// True when `agent` should keep its goal in a non-initial assignment: the goal is still
     /// unknown (docs/model.md §5.1).
     pub fn keeps_goal(&self, agent: AgentId, initial: bool) -> bool {
@@ -298,6 +311,7 @@ impl<const CELLS: usize, const AGENTS: usize> TeamInner<AGENTS, [u8; CELLS]> {
             active: Vec::new(),
             range,
             zone: None,
+            planned: u64::MAX,
         };
         for (_, c) in agents {
             // Within capacity: `agents` holds at most AGENTS.

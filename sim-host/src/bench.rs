@@ -222,10 +222,15 @@ pub fn report(golden_dir: &Path, repeats: u32, runs: u32) -> anyhow::Result<Stri
     Ok(md)
 }
 
-/// Time per agent step of decentralized runs with a perfect radio (every robot its own
-/// planner, frames encoded and decoded) against the team planner's, on the same mazes: the
-/// total time of all robots over `rounds x agents`. Each robot replays its teammates' turns,
-/// so its share of a round is about the team planner's whole round.
+/// Time per agent step of decentralized runs with a perfect radio against the team
+/// planner's, on the same mazes, two ways: the planner's own calls (every robot's
+/// `catch_up` and `act`, without the encoding of its frames, against the team planner's
+/// `step_round`: the `planning_s` of both results), and the whole simulation (encoding every
+/// frame and decoding it at every receiver, the simulated air and the union of the maps
+/// included).
+/// A robot plans only its own goal when the method plans in order (docs/decentralized.md
+/// §4), so its share of a round's planning is about one agent's; cu_bso's assignment needs
+/// every agent's distances, and HEDAC's field is every robot's own.
 pub fn decentralized_cost(runs: u32) -> anyhow::Result<String> {
     use crate::decentral::{Comm, simulate_decentralized};
     let mut md = String::new();
@@ -236,25 +241,27 @@ pub fn decentralized_cost(runs: u32) -> anyhow::Result<String> {
     );
     let _ = writeln!(
         md,
-        "Time per agent step (all robots' time over rounds x agents) with a perfect radio, as a multiple of the team planner's on the same mazes; the decisions are the same.\n"
+        "Time per agent step with a perfect radio, as a multiple of the team planner's on the same mazes (the decisions are the same): *planner*, the robots' planner calls (`catch_up` and `act`; the `planning_s` of the results) against the team planner's; *run*, the whole simulation: every frame encoded and decoded by every receiver, the simulated air and the union of the maps included.\n"
     );
     let _ = writeln!(
         md,
-        "| method | p=0.85, 4 agents | p=0.85, 10 agents | p=0.15, 4 agents | p=0.15, 10 agents |"
+        "| method | p=0.85, 4 agents: planner | run | p=0.85, 10 agents: planner | run | p=0.15, 4 agents: planner | run | p=0.15, 10 agents: planner | run |"
     );
-    let _ = writeln!(md, "|---|---:|---:|---:|---:|");
+    let _ = writeln!(md, "|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for m in MethodKind::ALL {
         let spec = MethodSpec::new(m);
         let mut line = format!("| {m} |");
         for p in [0.85, 0.15] {
             for agents in [4usize, 10] {
                 let (mut team, mut robots) = (Timed::default(), Timed::default());
+                let (mut team_plan, mut robots_plan) = (0.0, 0.0);
                 for run in 0..runs {
                     let (maze, starts) =
                         Maze::generate(15, p, agents, 0xbe9c_0000 + u64::from(run))?;
                     let t = Clock::now();
                     let r = simulate(&maze, &starts, &spec, Record::default())?;
                     team.secs += t.secs();
+                    team_plan += r.planning_s;
                     team.steps += u64::from(r.rounds) * agents as u64;
                     let t = Clock::now();
                     let d = simulate_decentralized(
@@ -265,10 +272,17 @@ pub fn decentralized_cost(runs: u32) -> anyhow::Result<String> {
                         Comm::PERFECT,
                     )?;
                     robots.secs += t.secs();
+                    robots_plan += d.run.planning_s;
                     robots.steps += u64::from(d.comm.rounds_simulated) * agents as u64;
                 }
-                let per = |t: &Timed| t.secs / t.steps.max(1) as f64;
-                let _ = write!(line, " {:.2}x |", per(&robots) / per(&team).max(1e-15));
+                let per = |secs: f64, t: &Timed| secs / t.steps.max(1) as f64;
+                let ratio = |a: f64, b: f64| a / b.max(1e-15);
+                let _ = write!(
+                    line,
+                    " {:.2}x | {:.2}x |",
+                    ratio(per(robots_plan, &robots), per(team_plan, &team)),
+                    ratio(per(robots.secs, &robots), per(team.secs, &team))
+                );
             }
         }
         let _ = writeln!(md, "{line}");

@@ -528,6 +528,10 @@ impl<const C: usize> Run<'_, C> {
             radio_rx_bytes: on_air.bytes_received,
             ..odo.activity()
         };
+        // The robots' planner calls, without the encoding of their frames (as the team
+        // planner's `planning_s` is its own calls).
+        let link_secs: f64 = nodes.iter().map(|n| n.link_secs()).sum();
+        let planning = (planning - link_secs).max(0.0);
         let run = RunResult {
             method: method_name,
             rounds,

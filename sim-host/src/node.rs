@@ -82,6 +82,13 @@ pub trait Node<const C: usize> {
 
     /// Its figures at the end of the run.
     fn summary(&mut self) -> Result<NodeSummary, Self::Error>;
+
+    /// Seconds that [`start`](Self::start) and [`act`](Self::act) spent so far encoding the
+    /// frames they put out, so that a run can count the planner's own time apart; 0 where
+    /// the node cannot tell (a robot on its own microcontroller).
+    fn link_secs(&self) -> f64 {
+        0.0
+    }
 }
 
 /// A robot in this process: core's planner and link, and the reports it has heard.
@@ -90,6 +97,7 @@ pub struct LocalNode<const C: usize, const A: usize, const W: usize, M> {
     robot: Robot<C, A, M>,
     link: Link<A, W>,
     inbox: Vec<Report>,
+    link_secs: f64,
 }
 
 impl<const C: usize, const A: usize, const W: usize, M: Method<A>> LocalNode<C, A, W, M> {
@@ -99,6 +107,7 @@ impl<const C: usize, const A: usize, const W: usize, M: Method<A>> LocalNode<C, 
             robot,
             link,
             inbox: Vec::new(),
+            link_secs: 0.0,
         }
     }
 
@@ -113,10 +122,12 @@ impl<const C: usize, const A: usize, const W: usize, M: Method<A>> LocalNode<C, 
     }
 
     fn send(&mut self, report: Option<&Report>, out: &mut Vec<Vec<u8>>) {
+        let t = std::time::Instant::now();
         // The encoder fails only on an MTU the link's constructor already refused.
         let _ = self
             .link
             .send(report, self.robot.map(), |f| out.push(f.to_vec()));
+        self.link_secs += t.elapsed().as_secs_f64();
     }
 }
 
@@ -185,6 +196,10 @@ impl<const C: usize, const A: usize, const W: usize, M: Method<A>> Node<C>
 
     fn link_stats(&self) -> LinkStats {
         *self.link.stats()
+    }
+
+    fn link_secs(&self) -> f64 {
+        self.link_secs
     }
 
     fn summary(&mut self) -> Result<NodeSummary, Self::Error> {

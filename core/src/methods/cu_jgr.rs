@@ -37,6 +37,10 @@ impl<const AGENTS: usize, W: Width> Method<AGENTS, W> for CuJgr {
         Some(MethodKind::CuJgr)
     }
 
+    fn plans_in_order(&self) -> bool {
+        true
+    }
+
     fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
@@ -44,7 +48,7 @@ impl<const AGENTS: usize, W: Width> Method<AGENTS, W> for CuJgr {
         let range = team.view_range();
         let area = PI * f64::from(range) * f64::from(range);
         for i in 0..team.len() {
-            if !team.is_active(i) || team.keeps_goal(i, initial) {
+            if !team.is_active(i) || !team.is_planned(i) || team.keeps_goal(i, initial) {
                 continue;
             }
             let at = team.position(i);

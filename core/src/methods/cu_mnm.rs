@@ -32,13 +32,17 @@ impl<const AGENTS: usize, R: Rng, W: Width> Method<AGENTS, W> for CuMnm<R> {
         Some(MethodKind::CuMnm)
     }
 
+    fn plans_in_order(&self) -> bool {
+        true
+    }
+
     fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
         let dims = team.dims();
         for i in 0..team.len() {
-            if !team.is_active(i) || team.keeps_goal(i, initial) {
+            if !team.is_active(i) || !team.is_planned(i) || team.keeps_goal(i, initial) {
                 continue;
             }
             let at = team.position(i);

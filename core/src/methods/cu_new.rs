@@ -142,7 +142,7 @@ pub(crate) fn assign_distinct<const AGENTS: usize>(
         }
     }
     for i in 0..team.len() {
-        if !team.is_active(i) || team.keeps_goal(i, initial) {
+        if !team.is_active(i) || !team.is_planned(i) || team.keeps_goal(i, initial) {
             continue;
         }
         let at = team.position(i);
@@ -159,6 +159,10 @@ pub(crate) fn assign_distinct<const AGENTS: usize>(
 impl<const AGENTS: usize, W: Width> Method<AGENTS, W> for CuNew {
     fn kind(&self) -> Option<MethodKind> {
         Some(MethodKind::CuNew)
+    }
+
+    fn plans_in_order(&self) -> bool {
+        true
     }
 
     fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {

@@ -234,6 +234,10 @@ impl<const CELLS: usize, const AGENTS: usize, W: Width> Method<AGENTS, W>
         Some(MethodKind::CuZone)
     }
 
+    fn plans_in_order(&self) -> bool {
+        true
+    }
+
     fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         let unknown = team.map().unknown_count();
         if unknown == 0 {

@@ -17,12 +17,16 @@ impl<const AGENTS: usize, W: Width> Method<AGENTS, W> for FloodFill {
         Some(MethodKind::FloodFill)
     }
 
+    fn plans_in_order(&self) -> bool {
+        true
+    }
+
     fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, _initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
         for i in 0..team.len() {
-            if !team.is_active(i) {
+            if !team.is_active(i) || !team.is_planned(i) {
                 continue;
             }
             let map = team.map();

@@ -66,6 +66,17 @@ pub trait Method<const AGENTS: usize, W: Width = u16> {
         self.kind() == Some(MethodKind::CuMnm)
     }
 
+    /// True if the assignment plans agents in the team's order, each agent's goal depending
+    /// only on the team's state and on the goals of the agents before it, and skips an agent
+    /// that [`TeamView::is_planned`] rules out, leaving its goal as it is. A robot's replica
+    /// then plans only its own goal and takes the goals of the teammates before it from
+    /// their reports of the round, and its decisions stay the team planner's
+    /// (docs/decentralized.md §4). False by default: the replica plans the whole team, which
+    /// is always exact, only slower.
+    fn plans_in_order(&self) -> bool {
+        false
+    }
+
     /// Called once at the start of every round, before any agent moves.
     fn begin_round(&mut self, team: &TeamView<AGENTS>) {
         let _ = team;
@@ -385,6 +396,10 @@ impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng, W: Width> Metho
         dispatch!(self, m => Method::<AGENTS, W>::kind(m))
     }
 
+    fn plans_in_order(&self) -> bool {
+        dispatch!(self, m => Method::<AGENTS, W>::plans_in_order(m))
+    }
+
     fn begin_round(&mut self, team: &TeamView<AGENTS>) {
         dispatch!(self, m => Method::<AGENTS, W>::begin_round(m, team))
     }
@@ -409,7 +424,66 @@ impl<const CELLS: usize, const AGENTS: usize, R: rand_core::Rng, W: Width> Metho
 
 #[cfg(test)]
 mod tests {
-    use super::MethodKind;
+    use super::{AnyMethod, Method, MethodKind, Params};
+    use crate::search::Bfs;
+    use crate::team::{Team, team_from_ascii};
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    type Any = AnyMethod<128, 4, Xoshiro256PlusPlus>;
+
+    #[test]
+    fn an_agent_planned_alone_after_the_goals_before_it_gets_the_teams_goal() {
+        // What a robot's replica does (docs/decentralized.md §4): the goals of the agents
+        // before it set, only it planned. For every method that plans in order, its goal is
+        // the one the whole team's assignment gives it, and the agents after it keep theirs.
+        let text = "###########\n#?.1..?..?#\n#.#.#.#.#.#\n#0..?..2.?#\n#?.3.?#..?#\n###########";
+        let mut in_order = 0;
+        for kind in MethodKind::EVERY {
+            let method = || Any::seeded(kind, &Params::default()).unwrap();
+            if !Method::<4>::plans_in_order(&method()) {
+                continue;
+            }
+            in_order += 1;
+            for initial in [true, false] {
+                // Later on, agent 3 keeps an unknown goal (and cu_new reserves it).
+                let team = || {
+                    let mut t: Team<128, 4> = team_from_ascii(text, 1);
+                    if !initial {
+                        let g = t.dims().cell(4, 1).unwrap();
+                        t.set_goal(3, g);
+                    }
+                    t
+                };
+                let mut whole = team();
+                let before = whole.goals().to_vec();
+                Method::<4>::assign(
+                    &mut method(),
+                    &mut whole,
+                    &mut Bfs::<128>::new().view(),
+                    initial,
+                );
+                for me in 0..4 {
+                    let mut alone = team();
+                    for j in 0..me {
+                        alone.set_goal(j, whole.goal(j));
+                    }
+                    alone.planned = 1 << me;
+                    let mut bfs = Bfs::<128>::new();
+                    Method::<4>::assign(&mut method(), &mut alone, &mut bfs.view(), initial);
+                    assert_eq!(
+                        alone.goal(me),
+                        whole.goal(me),
+                        "{kind}, agent {me}, initial {initial}"
+                    );
+                    assert_eq!(&alone.goals()[me + 1..], &before[me + 1..], "{kind}");
+                }
+            }
+        }
+        assert_eq!(
+            in_order, 6,
+            "nf, cu_mnm, cu_jgr, cu_new, flood_fill, cu_zone"
+        );
+    }
 
     #[test]
     fn every_is_the_papers_seven_then_the_rest_each_once() {

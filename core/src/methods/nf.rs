@@ -58,12 +58,16 @@ impl<const AGENTS: usize, W: Width> Method<AGENTS, W> for Nf {
         Some(MethodKind::Nf)
     }
 
+    fn plans_in_order(&self) -> bool {
+        true
+    }
+
     fn assign(&mut self, team: &mut TeamView<AGENTS>, bfs: &mut BfsView<'_, W>, initial: bool) {
         if team.map().unknown_count() == 0 {
             return;
         }
         for i in 0..team.len() {
-            if !team.is_active(i) || team.keeps_goal(i, initial) {
+            if !team.is_active(i) || !team.is_planned(i) || team.keeps_goal(i, initial) {
                 continue;
             }
             let at = team.position(i);

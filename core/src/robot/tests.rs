@@ -14,12 +14,12 @@ const C: usize = 121;
 const A: usize = 4;
 
 /// The true maze with the robots where they really are: a move into a robot is refused.
-struct Truth {
-    grid: Grid<C>,
+struct Truth<const N: usize = C> {
+    grid: Grid<N>,
     pos: Vec<Cell, A>,
 }
 
-impl World for Truth {
+impl<const N: usize> World for Truth<N> {
     type Error = ();
 
     fn look(&mut self, _: AgentId, from: Cell, dir: Dir, range: u8) -> Result<u8, ()> {
@@ -46,9 +46,13 @@ fn snapshot(cells: &[Cell]) -> [Cell; A] {
 
 /// Runs the team planner and every robot with every report delivered, and checks that
 /// positions, goals, rounds, cost and the stop reason are the same.
-fn same_as_team<M: Method<A> + Clone>(grid: &Grid<C>, starts: &[Cell], method: M) {
+fn same_as_team<const N: usize, M: Method<A> + Clone>(
+    grid: &Grid<N>,
+    starts: &[Cell],
+    method: M,
+) -> u32 {
     let config = Config::default();
-    let mut team: Explorer<C, A, M> = Explorer::new(grid, starts, method.clone(), config).unwrap();
+    let mut team: Explorer<N, A, M> = Explorer::new(grid, starts, method.clone(), config).unwrap();
     let mut w = grid.clone();
     let Ok(()) = team.begin(&mut w);
     let (mut pos, mut goals) = (Rounds::new(), Rounds::new());
@@ -64,7 +68,7 @@ fn same_as_team<M: Method<A> + Clone>(grid: &Grid<C>, starts: &[Cell], method: M
         }
     };
     let dims = grid.dims();
-    let mut robots: Vec<Robot<C, A, M>, A> = Vec::new();
+    let mut robots: Vec<Robot<N, A, M>, A> = Vec::new();
     for i in 0..starts.len() {
         let r = Robot::new(
             dims,
@@ -133,8 +137,38 @@ fn same_as_team<M: Method<A> + Clone>(grid: &Grid<C>, starts: &[Cell], method: M
         assert_eq!(r.replica().cost(), team.cost());
         assert_eq!(r.stats().bumps, 0);
         assert_eq!(r.stats().lapses, 0);
+        assert_eq!(r.replica().cycles_broken(), team.cycles_broken());
     }
     assert_eq!(cost, team.cost());
+    team.cycles_broken()
+}
+
+/// The map of tests/tests/explorer.rs on which the published model's cu_new cycles for ever:
+/// the team planner's cycle watch hashes every goal, so robots that plan only their own
+/// goals plan the whole team in the rounds it hashes, and break the cycle alike.
+#[test]
+fn robots_break_a_livelock_as_the_team_does() {
+    let g: Grid<225> = Grid::from_ascii(concat!(
+        "###############\n",
+        "#...#.....#...#\n",
+        "#.#.#.#.#.#.#.#\n",
+        "#.#.......#.#.#\n",
+        "#####.#.###...#\n",
+        "#.....#.#...#.#\n",
+        "#.####..#.###.#\n",
+        "#.#.....#.#...#\n",
+        "#.#.##.#....###\n",
+        "#.#.#.....#...#\n",
+        "#.#.###....##.#\n",
+        "#.#...#.#.#...#\n",
+        "#..##.###.#.###\n",
+        "#.........#...#\n",
+        "###############",
+    ))
+    .unwrap();
+    let d = g.dims();
+    let starts = [d.cell(8, 8).unwrap(), d.cell(9, 3).unwrap()];
+    assert!(same_as_team(&g, &starts, CuNew::default()) > 0);
 }
 
 fn mazes(mut each: impl FnMut(&Grid<C>, &[Cell])) {
