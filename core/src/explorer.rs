@@ -617,21 +617,19 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             self.cycle.restart(None);
             return;
         };
-        {
-            if self.cycle.see(h) {
-                // The same positions and goals on an unchanged map: the run would repeat
-                // itself for ever. One agent gives way for a round, a different one each time.
-                let active: Vec<AgentId, AGENTS> = first_n(self.team.active_agents());
-                if let Some(&a) = active.get(
-                    (self.cycle.breaks as usize)
-                        .checked_rem(active.len())
-                        .unwrap_or(0),
-                ) {
-                    self.cycle.yielder = Some(a);
-                    self.cycle.breaks += 1;
-                }
-                self.cycle.restart(Some(h));
+        if self.cycle.see(h) {
+            // The same positions and goals on an unchanged map: the run would repeat
+            // itself for ever. One agent gives way for a round, a different one each time.
+            let active: Vec<AgentId, AGENTS> = first_n(self.team.active_agents());
+            if let Some(&a) = active.get(
+                (self.cycle.breaks as usize)
+                    .checked_rem(active.len())
+                    .unwrap_or(0),
+            ) {
+                self.cycle.yielder = Some(a);
+                self.cycle.breaks += 1;
             }
+            self.cycle.restart(Some(h));
         }
     }
 
@@ -878,8 +876,8 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     /// Whether the round's end (the assignment, the idle rule, the cycle watch) waits for the
     /// first turn of the next round, or [`end_deferred_round`](Self::end_deferred_round),
     /// instead of following the last agent's turn at once; off by default and after a reset.
-    /// For the replica of the robot last in the team's order, whose own turn ends each
-    /// round: deferred, the round ends when the goals its teammates chose there have been
+    /// For a robot's replica with a method that plans in order: deferred, the round ends in
+    /// the robot's catch-up, once the goals its teammates before it chose there have been
     /// heard (see [`set_planned`](Self::set_planned)). The decisions are the same either way.
     pub fn defer_round_end(&mut self, defer: bool) {
         self.defer_round_end = defer;
