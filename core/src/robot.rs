@@ -548,12 +548,11 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         {
             return;
         }
-        let mut mask = if self.me < 64 { 1u64 << self.me } else { 0 };
-        for j in 0..self.me.min(64) {
-            let heard = self.chosen_before(inbox).any(|(s, _)| s == j);
-            if !heard {
-                mask |= 1u64 << j;
-            }
+        // This robot and every teammate before it, less those whose goals came.
+        let upto = self.me.saturating_add(1).min(64) as u32;
+        let mut mask = u64::MAX.checked_shr(64 - upto).unwrap_or(0);
+        for (j, _) in self.chosen_before(inbox) {
+            mask &= !(1u64.checked_shl(j as u32).unwrap_or(0));
         }
         self.replica.set_planned(mask);
     }
