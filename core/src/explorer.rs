@@ -25,7 +25,7 @@ use crate::grid::{Cell, Dims, Dir, Grid, Terrain};
 use crate::map::{Knowledge, KnownMap};
 use crate::methods::{Method, MethodKind};
 use crate::patch::Patch;
-use crate::search::{Bfs, Width};
+use crate::search::{Bfs, Blocking, Width};
 use crate::sense::{AgentId, World, sense};
 use crate::team::Team;
 use crate::util::first_n;
@@ -671,7 +671,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             return self.team.map.unknown_count();
         }
         self.bfs
-            .run_multi(&self.team.map, &starts, crate::search::Blocking::NoAgents);
+            .run_multi(&self.team.map, &starts, Blocking::NoAgents);
         let dist = self.bfs.dist();
         self.team
             .map
@@ -686,9 +686,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         let starts: Vec<Cell, AGENTS> = first_n(self.team.active_positions());
         let map = &self.team.map;
         self.bfs
-            .run_nearest_multi(map, &starts, crate::search::Blocking::NoAgents, |c| {
-                map.is_unknown(c)
-            })
+            .run_nearest_multi(map, &starts, Blocking::NoAgents, |c| map.is_unknown(c))
             .is_some()
     }
 
@@ -920,5 +918,12 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     /// Marks or clears an agent on `cell` of the map (see [`place_agent`](Self::place_agent)).
     pub fn mark_occupied(&mut self, cell: Cell, occupied: bool) {
         self.team.map.set_occupied(cell, occupied);
+    }
+
+    /// Marks or clears an unknown `cell` of the map as presumed seen by a teammate
+    /// ([`KnownMapView::set_presumed_seen`]); true if the mark changed. Decisions change only
+    /// where the method reads the mark (cu_new prefers the other unknown cells).
+    pub fn presume_seen(&mut self, cell: Cell, seen: bool) -> bool {
+        self.team.map.set_presumed_seen(cell, seen)
     }
 }

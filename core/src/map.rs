@@ -24,6 +24,8 @@ use crate::grid::{Cell, Dims, Grid, MAX_CELLS, Terrain};
 pub(crate) const KNOWN: u8 = 1;
 pub(crate) const WALL: u8 = 2;
 pub(crate) const AGENT: u8 = 4;
+/// An unknown cell that a teammate has probably seen ([`KnownMapView::set_presumed_seen`]).
+pub(crate) const PRESUMED: u8 = 8;
 
 /// What the team knows of one cell.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -46,6 +48,8 @@ pub struct KnownMapInner<S: ?Sized> {
     // True once a cell of the outer ring has been learned free (only a world that breaks the
     // model reports one): searches then check every step against the grid's edges.
     ring_open: bool,
+    // Unknown cells marked presumed seen (at most `MAX_CELLS`).
+    presumed: u16,
     // Last, so that the storage can be unsized.
     cells: S,
 }
@@ -91,6 +95,7 @@ impl<const CELLS: usize> KnownMapInner<[u8; CELLS]> {
             cells: [0; CELLS],
             unknown_interior: 0,
             ring_open: false,
+            presumed: 0,
         }
     }
 
@@ -123,6 +128,7 @@ impl KnownMapView {
         self.dims = dims;
         self.unknown_interior = dims.interior_len() as u16;
         self.ring_open = false;
+        self.presumed = 0;
         for (c, v) in dims.cells().zip(self.cells.iter_mut()) {
             *v = if dims.is_ring(c) { KNOWN | WALL } else { 0 };
         }
@@ -205,10 +211,12 @@ impl KnownMapView {
             return false;
         };
         let was_unknown = *b & KNOWN == 0;
+        let was_presumed = *b & PRESUMED != 0;
         // Ring cells are known walls from the start: only they can be known walls learned free
         // here (an interior wall is never relearned by a truthful world either).
         let wall_to_free = *b & WALL != 0 && t == Terrain::Free;
         *b = (*b & AGENT) | KNOWN | if t == Terrain::Wall { WALL } else { 0 };
+        self.presumed -= u16::from(was_presumed);
         if was_unknown && !self.dims.is_ring(c) {
             self.unknown_interior -= 1;
         }
@@ -228,8 +236,10 @@ impl KnownMapView {
             return;
         };
         let was_unknown = *b & KNOWN == 0;
+        let was_presumed = *b & PRESUMED != 0;
         let wall_to_free = *b & WALL != 0 && t == Terrain::Free;
         *b = (*b & AGENT) | KNOWN | if t == Terrain::Wall { WALL } else { 0 };
+        self.presumed -= u16::from(was_presumed);
         if was_unknown && !ring {
             self.unknown_interior -= 1;
         }
@@ -249,6 +259,41 @@ impl KnownMapView {
         } else {
             *b &= !AGENT;
         }
+    }
+
+    /// Marks or clears an unknown cell as *presumed seen*: a teammate has probably seen it,
+    /// though this map does not know it yet (a robot's own map; docs/decentralized.md §14).
+    /// A method may then prefer the other unknown cells (cu_new does, outside a robot's
+    /// zone). Learning the cell clears the mark; a known cell, or one outside the map, is
+    /// never marked. Returns true if the mark changed.
+    pub fn set_presumed_seen(&mut self, c: Cell, seen: bool) -> bool {
+        if c.index() >= self.dims.len() {
+            return false;
+        }
+        let Some(b) = self.cells.get_mut(c.index()) else {
+            return false;
+        };
+        if *b & KNOWN != 0 || (*b & PRESUMED != 0) == seen {
+            return false;
+        }
+        *b ^= PRESUMED;
+        if seen {
+            self.presumed += 1;
+        } else {
+            self.presumed -= 1;
+        }
+        true
+    }
+
+    /// True if `c` is unknown and marked presumed seen.
+    #[inline]
+    pub fn is_presumed_seen(&self, c: Cell) -> bool {
+        self.flags(c) & (KNOWN | PRESUMED) == PRESUMED
+    }
+
+    /// Number of cells marked presumed seen (0 on a team planner's map).
+    pub const fn presumed_count(&self) -> usize {
+        self.presumed as usize
     }
 
     /// Number of interior cells still unknown.
@@ -348,6 +393,34 @@ mod tests {
         let mut g: Grid<16> = Grid::new(Dims::new(4, 4).unwrap()).unwrap();
         g.set(far, Terrain::Free);
         assert_eq!(g.terrain(far), Terrain::Wall);
+    }
+
+    #[test]
+    fn only_unknown_cells_are_presumed_seen_until_learned() {
+        let d = Dims::new(4, 5).unwrap();
+        let mut m: KnownMap<20> = KnownMap::new(d).unwrap();
+        let (a, b) = (d.cell(1, 1).unwrap(), d.cell(2, 3).unwrap());
+        assert!(m.set_presumed_seen(a, true) && m.set_presumed_seen(b, true));
+        assert!(!m.set_presumed_seen(a, true), "already marked");
+        assert!(
+            !m.set_presumed_seen(d.cell(0, 0).unwrap(), true),
+            "the ring is known"
+        );
+        let far = Dims::new(20, 20).unwrap().cell(19, 19).unwrap();
+        assert!(!m.set_presumed_seen(far, true));
+        assert_eq!(m.presumed_count(), 2);
+        assert!(m.is_presumed_seen(a) && m.is_unknown(a));
+        // Learning a cell clears its mark; the counts of unknown cells do not see marks.
+        m.learn(a, Terrain::Free);
+        assert!(!m.is_presumed_seen(a));
+        assert_eq!((m.presumed_count(), m.unknown_count()), (1, 5));
+        assert!(!m.set_presumed_seen(a, true), "known now");
+        assert!(m.set_presumed_seen(b, false));
+        assert_eq!(m.presumed_count(), 0);
+        m.set_presumed_seen(b, true);
+        m.reset(d);
+        assert_eq!(m.presumed_count(), 0);
+        assert!(!m.is_presumed_seen(b));
     }
 
     #[test]

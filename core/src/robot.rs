@@ -682,6 +682,13 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         self.replica.mark_occupied(cell, held);
     }
 
+    /// Marks an unknown cell of this robot's map as presumed seen by a teammate, so that its
+    /// method (cu_new) prefers the other unknown cells while it can reach any
+    /// (docs/decentralized.md §14); learning the cell clears the mark. True if it changed.
+    pub fn presume_seen(&mut self, cell: Cell) -> bool {
+        self.replica.presume_seen(cell, true)
+    }
+
     /// Merges cells a teammate sent outside its turns (a catch-up answer): knowledge only,
     /// a cell already known keeps its value. Returns how many were new.
     pub fn learn_cells(&mut self, cells: &[(Cell, Terrain)]) -> usize {

@@ -23,7 +23,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
 
 use crate::node::{LocalNode, Node};
-use crate::radio::Air;
+use crate::radio::{Air, Presume};
 use crate::scenario::Scenario;
 use crate::sim::tier::{InTier, Tier, on_big_stack};
 use crate::sim::{FieldType, Maze, MethodSpec, Record, ReplayError, RunResult, SimError};
@@ -41,6 +41,9 @@ pub struct CommStats {
     pub mtu: usize,
     /// The loss probability (per frame and receiver).
     pub comm_loss: f64,
+    /// What the robots were told beyond the radio (`--presume`); left out when nothing.
+    #[serde(skip_serializing_if = "Presume::is_off")]
+    pub presume: Presume,
     /// The first round after which every robot's own map was complete, counting the reports
     /// it has received by then (`None`: some robot stopped without it).
     pub rounds_all_know: Option<u32>,
@@ -229,6 +232,25 @@ fn union_map<const C: usize, N: Node<C>>(dims: Dims, nodes: &[N], dead: &[bool])
     u
 }
 
+/// [`Presume::Oracle`]: marks, on every working robot's map, each cell it does not know and
+/// some other working robot does.
+fn presume_from_union<const C: usize, N: Node<C>>(dims: Dims, nodes: &mut [N], dead: &[bool]) {
+    for c in dims.cells() {
+        let known = nodes
+            .iter()
+            .zip(dead)
+            .any(|(n, &d)| !d && n.knowledge(c) != Knowledge::Unknown);
+        if !known {
+            continue;
+        }
+        for (node, &d) in nodes.iter_mut().zip(dead) {
+            if !d && node.knowledge(c) == Knowledge::Unknown {
+                node.presume_seen(c);
+            }
+        }
+    }
+}
+
 impl<'a, const C: usize> Run<'a, C> {
     /// Checks a run's setup (as the team planner does) and gathers its parts; `cells`
     /// receives the starts as cells.
@@ -413,6 +435,9 @@ impl<const C: usize> Run<'_, C> {
                     *d = true;
                 }
             }
+            if self.comm.presume == Presume::Oracle {
+                presume_from_union(dims, nodes, &dead);
+            }
             let before = truth.pos.clone();
             let mut acted = vec![false; n];
             for i in 0..n {
@@ -564,6 +589,7 @@ impl<const C: usize> Run<'_, C> {
             comm_model: self.comm.model,
             mtu: self.comm.mtu,
             comm_loss: self.comm.loss,
+            presume: self.comm.presume,
             rounds_all_know: all_know,
             rounds_simulated,
             cost_all: cost,

@@ -34,6 +34,7 @@ use serde::Serialize;
 
 use crate::decentral::{Comm, DecentralResult, Run};
 use crate::node::{Node, NodeSummary, Took};
+use crate::radio::Presume;
 use crate::sim::tier::{InTier, Tier};
 use crate::sim::{Maze, MethodSpec, SimError};
 
@@ -147,6 +148,12 @@ pub fn run_hil(
         return Err(HilError::Spawn(format!(
             "the robot firmware carries cu_new and nf, not {}",
             spec.kind
+        )));
+    }
+    if comm.presume != Presume::Off {
+        return Err(HilError::Spawn(format!(
+            "--presume {} is a simulator experiment: the robot firmware's serial protocol has no message for it",
+            comm.presume.name()
         )));
     }
     if let Some((k, _)) = faults.kill {

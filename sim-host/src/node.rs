@@ -77,6 +77,14 @@ pub trait Node<const C: usize> {
     /// What it knows of cell `c` (as of its last start or turn).
     fn knowledge(&self, c: Cell) -> Knowledge;
 
+    /// Marks unknown cell `c` of its map as presumed seen by a teammate
+    /// ([`Robot::presume_seen`](mazeswarm_core::robot::Robot::presume_seen)); false if the
+    /// node cannot be told (a robot on its own microcontroller, whose serial protocol has no
+    /// such message) or the mark did not change.
+    fn presume_seen(&mut self, _c: Cell) -> bool {
+        false
+    }
+
     /// Its link's counters so far.
     fn link_stats(&self) -> LinkStats;
 
@@ -192,6 +200,10 @@ impl<const C: usize, const A: usize, const W: usize, M: Method<A>> Node<C>
 
     fn knowledge(&self, c: Cell) -> Knowledge {
         self.robot.map().knowledge(c)
+    }
+
+    fn presume_seen(&mut self, c: Cell) -> bool {
+        self.robot.presume_seen(c)
     }
 
     fn link_stats(&self) -> LinkStats {

@@ -115,6 +115,54 @@ pub struct Comm {
     /// Robots choose their goals in their zone first while some teammate is unheard
     /// (`RobotConfig::zones`, docs/decentralized.md §12).
     pub zones: bool,
+    /// What robots are told of the cells their teammates have seen beyond what the radio
+    /// carried (docs/decentralized.md §14): nothing, by default.
+    pub presume: Presume,
+}
+
+/// Which unknown cells a robot is told that a teammate has probably seen, so that cu_new
+/// prefers the others (docs/decentralized.md §14).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[non_exhaustive]
+pub enum Presume {
+    /// None: a robot knows what it saw and heard, nothing more.
+    #[default]
+    Off,
+    /// An experiment, not a robot's knowledge: at the start of every round, every cell that
+    /// some robot knows, told to every robot that does not. It is the information the
+    /// follow-up paper's CU-LVP reads when a robot picks its next region ("cells no robot
+    /// knows"), given to cu_new to measure what that information is worth.
+    Oracle,
+}
+
+impl Presume {
+    /// True for [`Presume::Off`].
+    pub fn is_off(&self) -> bool {
+        *self == Presume::Off
+    }
+
+    /// The name the CLI and the sweep's files use.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Presume::Off => "off",
+            Presume::Oracle => "oracle",
+        }
+    }
+}
+
+impl std::str::FromStr for Presume {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "off" => Ok(Presume::Off),
+            "oracle" => Ok(Presume::Oracle),
+            _ => Err(format!(
+                "unknown presume mode {s:?} (expected off or oracle)"
+            )),
+        }
+    }
 }
 
 impl Comm {
@@ -126,6 +174,7 @@ impl Comm {
         mtu: DEFAULT_MTU,
         expiry: None,
         zones: false,
+        presume: Presume::Off,
     };
 
     /// Frames reach robots within `range` (`None`: all), none lost.

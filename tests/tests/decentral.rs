@@ -271,3 +271,91 @@ fn reports_never_overwrite_what_a_robot_knows() {
     assert_eq!(robot.map().knowledge(free), Knowledge::Free);
     assert_eq!(robot.map().knowledge(ring), Knowledge::Wall);
 }
+
+/// The oracle (`--presume oracle`, docs/decentralized.md §14) tells each robot only what some
+/// robot knows and it does not: with perfect communication a robot has heard all of it by its
+/// turn, so every mark is cleared before it plans and the runs are the team planner's.
+#[test]
+fn the_oracle_changes_nothing_with_perfect_communication() {
+    use mazeswarm_sim::radio::Presume;
+    for seed in 1..=6u64 {
+        let (maze, starts) = Maze::generate(15, [0.15, 0.85][seed as usize % 2], 4, seed).unwrap();
+        for kind in [MethodKind::CuNew, MethodKind::Nf] {
+            let s = spec(kind, seed);
+            let team = simulate(&maze, &starts, &s, Record::default()).unwrap();
+            let comm = Comm {
+                presume: Presume::Oracle,
+                zones: seed % 2 == 0,
+                ..Comm::PERFECT
+            };
+            let d = simulate_decentralized(&maze, &starts, &s, Record::default(), comm).unwrap();
+            assert_eq!(
+                team.trace_checksum, d.run.trace_checksum,
+                "{kind} seed {seed}"
+            );
+            assert_eq!(team.rounds, d.run.rounds, "{kind} seed {seed}");
+            assert_eq!(d.comm.presume, Presume::Oracle);
+        }
+    }
+}
+
+/// With a short range the oracle keeps cu_new's robots off the cells some teammate has seen:
+/// it changes the runs, every run still ends explored, and the union is complete sooner in
+/// all (the follow-up paper's CU-LVP reads this information when it picks a region).
+#[test]
+fn with_a_short_range_the_oracle_saves_rounds() {
+    use mazeswarm_sim::radio::Presume;
+    let (mut plain_rounds, mut oracle_rounds, mut differs) = (0, 0, 0);
+    for seed in 1..=16u64 {
+        let (maze, starts) = Maze::generate(21, 0.15, 4, seed).unwrap();
+        let s = spec(MethodKind::CuNew, seed);
+        let run = |presume| {
+            let comm = Comm {
+                presume,
+                ..Comm::range(Some(2))
+            };
+            simulate_decentralized(&maze, &starts, &s, Record::default(), comm).unwrap()
+        };
+        let (plain, oracle) = (run(Presume::Off), run(Presume::Oracle));
+        assert_eq!(oracle.run.stopped, StopReason::Explored, "seed {seed}");
+        plain_rounds += plain.run.rounds;
+        oracle_rounds += oracle.run.rounds;
+        differs += usize::from(plain.run.trace_checksum != oracle.run.trace_checksum);
+    }
+    assert!(
+        differs >= 12,
+        "the oracle changed only {differs} of 16 runs"
+    );
+    assert!(
+        oracle_rounds < plain_rounds,
+        "rounds with the oracle {oracle_rounds}, without {plain_rounds}"
+    );
+}
+
+/// The robot firmware has no message for the oracle: a hardware-in-the-loop run refuses it
+/// before starting any emulator.
+#[test]
+fn a_hardware_in_the_loop_run_refuses_the_oracle() {
+    use mazeswarm_sim::hil::{HilError, HilFaults, run_hil};
+    use mazeswarm_sim::radio::Presume;
+    let (maze, starts) = Maze::generate(9, 0.15, 2, 1).unwrap();
+    let comm = Comm {
+        presume: Presume::Oracle,
+        ..Comm::range(Some(3))
+    };
+    let missing = std::path::Path::new("/nonexistent/robot.elf");
+    let err = run_hil(
+        &maze,
+        &starts,
+        &spec(MethodKind::CuNew, 1),
+        comm,
+        missing,
+        missing,
+        HilFaults::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&err, HilError::Spawn(m) if m.contains("--presume oracle")),
+        "{err}"
+    );
+}

@@ -52,15 +52,23 @@ impl CuNew {
     ) -> Cell {
         let at = team.position(agent);
         let map = team.map();
-        // A robot's zone (decentralized runs only) first, while it has cells to choose.
-        let zoned = team.is_zoned(agent)
+        // On a robot's own map (decentralized runs only): first the cells no teammate is
+        // presumed to have seen, while any is reachable (docs/decentralized.md §14) ...
+        let fresh = map.presumed_count() > 0
             && nearest(map, bfs, at, Blocking::Agents, |c| {
-                map.is_unknown(c) && !reserved.contains(&c) && team.in_zone(agent, c)
+                map.is_unknown(c) && !reserved.contains(&c) && !map.is_presumed_seen(c)
             })
             .is_some();
-        let in_r = |c: Cell| {
-            map.is_unknown(c) && !reserved.contains(&c) && (!zoned || team.in_zone(agent, c))
+        let free_to_take = |c: Cell| {
+            map.is_unknown(c) && !reserved.contains(&c) && !(fresh && map.is_presumed_seen(c))
         };
+        // ... and among them the robot's zone first, while it has cells to choose.
+        let zoned = team.is_zoned(agent)
+            && nearest(map, bfs, at, Blocking::Agents, |c| {
+                free_to_take(c) && team.in_zone(agent, c)
+            })
+            .is_some();
+        let in_r = |c: Cell| free_to_take(c) && (!zoned || team.in_zone(agent, c));
         let Some(near) = nearest(map, bfs, at, Blocking::Agents, in_r) else {
             return at;
         };
@@ -241,6 +249,26 @@ mod tests {
         let mut team: Team<128, 1> = team_from_ascii("###########\n#.?.0.?..##\n###########", 2);
         Method::<1>::assign(&mut CuNew::new(0.0), &mut team, &mut bfs.view(), true);
         assert_eq!(&coords(&team)[..], &[(1, 2)]);
+    }
+
+    #[test]
+    fn cells_presumed_seen_come_after_the_others() {
+        // One agent at (1,4): (1,2) is 2 away, (1,7) 3. Presumed seen by a teammate, (1,2)
+        // gives way to (1,7); with every unknown cell presumed seen the marks change nothing.
+        let text = "##########\n#.?.0..?.#\n##########";
+        let mut bfs: Bfs<128> = Bfs::new();
+        let mut goal = |marked: &[(usize, usize)]| {
+            let mut team: Team<128, 1> = team_from_ascii(text, 2);
+            let d = team.dims();
+            for &(r, c) in marked {
+                assert!(team.map.set_presumed_seen(d.cell(r, c).unwrap(), true));
+            }
+            Method::<1>::assign(&mut CuNew::default(), &mut team, &mut bfs.view(), true);
+            coords(&team)[0]
+        };
+        assert_eq!(goal(&[]), (1, 2));
+        assert_eq!(goal(&[(1, 2)]), (1, 7));
+        assert_eq!(goal(&[(1, 2), (1, 7)]), (1, 2));
     }
 
     #[test]

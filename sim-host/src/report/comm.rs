@@ -11,7 +11,7 @@ use serde::Deserialize;
 
 use super::{Figure, label};
 use crate::plot;
-use crate::radio::{CommModel, CommRange};
+use crate::radio::{CommModel, CommRange, Presume};
 use crate::sim::Faults;
 use crate::stats::Summary;
 use crate::sweep::{Group, RunRow, SweepConfig, SweepError, Variant};
@@ -163,6 +163,21 @@ pub fn section(
         cfg.mtu,
         cfg.comm_model.name()
     );
+    if cfg.zones {
+        let _ = writeln!(
+            md,
+            "Zones on (docs/decentralized.md §12): while a robot has not heard some teammate, it \
+             chooses its goals nearest to the starts of the robots it has heard first.\n"
+        );
+    }
+    if cfg.presume == Presume::Oracle {
+        let _ = writeln!(
+            md,
+            "**Oracle (`--presume oracle`), an experiment:** at every round each robot is told \
+             which cells some robot knows, and cu_new prefers the others (docs/decentralized.md \
+             §14). No real robot has this; these rows measure what it is worth.\n"
+        );
+    }
     for c in &conds {
         let _ = writeln!(md, "### {}\n", c.label());
         let _ = writeln!(

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::decentral::simulate_decentralized;
-use crate::radio::{Comm, CommModel, CommRange};
+use crate::radio::{Comm, CommModel, CommRange, Presume};
 use crate::sim::{Faults, FieldType, Maze, MethodSpec, Record, StopReasonDef, simulate};
 
 pub use error::SweepError;
@@ -105,6 +105,10 @@ pub struct SweepConfig {
     /// Robots choose goals in their zone first in the decentralized conditions.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub zones: bool,
+    /// What robots are told of the cells teammates have seen in the decentralized conditions
+    /// (`Comm::presume`; an experiment when not `off`).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub presume: Presume,
 }
 
 fn is_default<T: Default + PartialEq>(t: &T) -> bool {
@@ -147,6 +151,7 @@ impl SweepConfig {
             mtu: default_mtu(),
             claim_expiry: None,
             zones: false,
+            presume: Presume::Off,
         }
     }
 
@@ -475,6 +480,7 @@ pub fn run(cfg: &SweepConfig, progress: &(dyn Fn() + Sync)) -> Result<Vec<RunRow
                         mtu: cfg.mtu,
                         expiry: cfg.claim_expiry,
                         zones: cfg.zones,
+                        presume: cfg.presume,
                     };
                     let spec = MethodSpec {
                         faults: Faults::default(),

@@ -215,6 +215,10 @@ pub(crate) struct SweepArgs {
     /// No zones, even where the preset has them (`--preset paper2 --no-zones`).
     #[arg(long)]
     pub(crate) no_zones: bool,
+    /// What robots are told of cells their teammates have seen, in the decentralized
+    /// conditions (see `run --presume`).
+    #[arg(long, default_value = "off", value_name = "MODE")]
+    pub(crate) presume: mazeswarm_sim::radio::Presume,
 }
 
 #[derive(Args, Debug, Clone, Copy)]
@@ -374,6 +378,13 @@ pub(crate) struct CommArgs {
     /// nearest to the start of a robot it has heard (cu_new and nf); implies --decentralized.
     #[arg(long)]
     pub(crate) zones: bool,
+    /// Cells a robot is told that a teammate has probably seen, so that cu_new prefers the
+    /// others: `off` (the default: it knows what it saw and heard) or `oracle` (an
+    /// experiment, no real robot's knowledge: at every round, every cell that some robot
+    /// knows, as the follow-up paper's CU-LVP reads when it picks a robot's next region);
+    /// implies --decentralized.
+    #[arg(long, value_name = "MODE")]
+    pub(crate) presume: Option<mazeswarm_sim::radio::Presume>,
 }
 
 impl CommArgs {
@@ -385,7 +396,8 @@ impl CommArgs {
             || self.comm_model.is_some()
             || self.mtu.is_some()
             || self.claim_expiry.is_some()
-            || self.zones;
+            || self.zones
+            || self.presume.is_some();
         let defaults = mazeswarm_sim::decentral::Comm::PERFECT;
         on.then(|| mazeswarm_sim::decentral::Comm {
             range: self.comm_range.and_then(|r| r.0),
@@ -394,6 +406,7 @@ impl CommArgs {
             mtu: self.mtu.unwrap_or(defaults.mtu),
             expiry: self.claim_expiry,
             zones: self.zones,
+            presume: self.presume.unwrap_or_default(),
         })
     }
 }

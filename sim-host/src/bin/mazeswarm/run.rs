@@ -180,6 +180,12 @@ fn run_decentralized(
         starts.len(),
         c.comm_model.name()
     );
+    if !c.presume.is_off() {
+        println!(
+            "presume          {}  (an experiment: robots told every cell some robot knows)",
+            c.presume.name()
+        );
+    }
     println!("stopped          {}", run.stopped);
     println!(
         "rounds           {}  (the union of the robots' maps complete)",

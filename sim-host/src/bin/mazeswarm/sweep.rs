@@ -126,6 +126,7 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         claim_expiry: a.claim_expiry,
         // The preset's zones (paper2) or the flags'.
         zones: (a.zones || protocol.zones) && !a.no_zones,
+        presume: a.presume,
     };
     let smallest = cfg
         .sizes
