@@ -921,8 +921,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     }
 
     /// Marks or clears an unknown `cell` of the map as presumed seen by a teammate
-    /// ([`KnownMapView::set_presumed_seen`]); true if the mark changed. Decisions change only
-    /// where the method reads the mark (cu_new prefers the other unknown cells).
+    /// ([`set_presumed_seen`](crate::map::KnownMapView::set_presumed_seen)); true if the mark
+    /// changed. Decisions change only where the method reads the mark (cu_new prefers the
+    /// other unknown cells).
     pub fn presume_seen(&mut self, cell: Cell, seen: bool) -> bool {
         self.team.map.set_presumed_seen(cell, seen)
     }
