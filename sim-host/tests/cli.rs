@@ -324,6 +324,13 @@ fn sweep_figures_have_sensible_axes_and_labels() {
         .output()
         .unwrap();
     assert!(out.status.success(), "{out:?}");
+    // stderr is a pipe here, not a terminal: progress comes as a line at every tenth.
+    let err = stderr(&out);
+    assert!(
+        err.contains("mazeswarm: 10% (") && err.contains("mazeswarm: 100% ("),
+        "{err}"
+    );
+    assert_eq!(err.matches("% (").count(), 10, "{err}");
     let lambda = svg_texts(&dir.join("plots/lambda-cu_new-15.svg"));
     assert!(lambda.iter().any(|t| t == "1 agent"), "{lambda:?}");
     assert!(!lambda.iter().any(|t| t == "1 agents"), "{lambda:?}");

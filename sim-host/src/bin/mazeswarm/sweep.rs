@@ -142,7 +142,8 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
     }
     build_pool(a.threads)?;
     let total = cfg.len() as u64;
-    let bar = if std::io::stderr().is_terminal() {
+    let terminal = std::io::stderr().is_terminal();
+    let bar = if terminal {
         indicatif::ProgressBar::new(total)
     } else {
         indicatif::ProgressBar::hidden()
@@ -154,7 +155,23 @@ pub(crate) fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         .context("the progress bar's template")?,
     );
     let t = std::time::Instant::now();
-    let rows = mazeswarm_sim::sweep::run(&cfg, &|| bar.inc(1))?;
+    // Where stderr is not a terminal (a log file, CI), a plain line at every tenth instead
+    // of the bar, so that a long sweep still shows it is moving.
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let progress = || {
+        bar.inc(1);
+        if !terminal && total > 0 {
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if n * 10 / total > (n - 1) * 10 / total {
+                eprintln!(
+                    "mazeswarm: {}% ({n}/{total} explorations, {:.1} s)",
+                    n * 100 / total,
+                    t.elapsed().as_secs_f64()
+                );
+            }
+        }
+    };
+    let rows = mazeswarm_sim::sweep::run(&cfg, &progress)?;
     let wall = t.elapsed().as_secs_f64();
     bar.finish_and_clear();
     let ctx = Context {
