@@ -263,9 +263,9 @@ impl KnownMapView {
 
     /// Marks or clears an unknown cell as *presumed seen*: a teammate has probably seen it,
     /// though this map does not know it yet (a robot's own map; docs/decentralized.md §14).
-    /// A method may then prefer the other unknown cells (cu_new does, outside a robot's
-    /// zone). Learning the cell clears the mark; a known cell, or one outside the map, is
-    /// never marked. Returns true if the mark changed.
+    /// A method may then prefer the other unknown cells (cu_new chooses among them while it
+    /// can reach one). Learning the cell clears the mark; a known cell, or one outside the
+    /// map, is never marked. Returns true if the mark changed.
     pub fn set_presumed_seen(&mut self, c: Cell, seen: bool) -> bool {
         if c.index() >= self.dims.len() {
             return false;
