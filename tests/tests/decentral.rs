@@ -7,6 +7,7 @@ use mazeswarm_core::robot::Robot;
 use mazeswarm_core::wire;
 use mazeswarm_core::{MethodKind, StopReason};
 use mazeswarm_sim::decentral::{Comm, replay_decentralized_line, simulate_decentralized};
+use mazeswarm_sim::radio::Presume;
 use mazeswarm_sim::sim::{Faults, FieldType};
 use mazeswarm_sim::{Maze, MethodSpec, Record, replay_line, simulate};
 use mazeswarm_tests::golden_files;
@@ -123,7 +124,9 @@ proptest! {
         for kind in MethodKind::EVERY {
             let s = spec(kind, seed);
             let team = simulate(&maze, &starts, &s, Record::default()).unwrap();
-            let comm = Comm { zones: seed % 2 == 0, ..Comm::PERFECT };
+            // Zones and the oracle (docs/decentralized.md §12, §14) change nothing either.
+            let presume = if seed % 3 == 0 { Presume::Oracle } else { Presume::Off };
+            let comm = Comm { zones: seed % 2 == 0, presume, ..Comm::PERFECT };
             let d = simulate_decentralized(&maze, &starts, &s, Record::default(), comm)
                 .unwrap();
             prop_assert_eq!(&team.trace_checksum, &d.run.trace_checksum, "{}", kind);
@@ -277,7 +280,6 @@ fn reports_never_overwrite_what_a_robot_knows() {
 /// turn, so every mark is cleared before it plans and the runs are the team planner's.
 #[test]
 fn the_oracle_changes_nothing_with_perfect_communication() {
-    use mazeswarm_sim::radio::Presume;
     for seed in 1..=6u64 {
         let (maze, starts) = Maze::generate(15, [0.15, 0.85][seed as usize % 2], 4, seed).unwrap();
         for kind in [MethodKind::CuNew, MethodKind::Nf] {
@@ -304,7 +306,6 @@ fn the_oracle_changes_nothing_with_perfect_communication() {
 /// all (the follow-up paper's CU-LVP reads this information when it picks a region).
 #[test]
 fn with_a_short_range_the_oracle_saves_rounds() {
-    use mazeswarm_sim::radio::Presume;
     let (mut plain_rounds, mut oracle_rounds, mut differs) = (0, 0, 0);
     for seed in 1..=16u64 {
         let (maze, starts) = Maze::generate(21, 0.15, 4, seed).unwrap();
@@ -337,7 +338,6 @@ fn with_a_short_range_the_oracle_saves_rounds() {
 #[test]
 fn a_hardware_in_the_loop_run_refuses_the_oracle() {
     use mazeswarm_sim::hil::{HilError, HilFaults, run_hil};
-    use mazeswarm_sim::radio::Presume;
     let (maze, starts) = Maze::generate(9, 0.15, 2, 1).unwrap();
     let comm = Comm {
         presume: Presume::Oracle,
