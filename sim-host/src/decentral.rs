@@ -235,14 +235,8 @@ fn union_map<const C: usize, N: Node<C>>(dims: Dims, nodes: &[N], dead: &[bool])
 /// [`Presume::Oracle`]: marks, on every working robot's map, each cell it does not know and
 /// some other working robot does.
 fn presume_from_union<const C: usize, N: Node<C>>(dims: Dims, nodes: &mut [N], dead: &[bool]) {
-    for c in dims.cells() {
-        let known = nodes
-            .iter()
-            .zip(dead)
-            .any(|(n, &d)| !d && n.knowledge(c) != Knowledge::Unknown);
-        if !known {
-            continue;
-        }
+    let union = union_map(dims, nodes, dead);
+    for c in dims.cells().filter(|&c| !union.is_unknown(c)) {
         for (node, &d) in nodes.iter_mut().zip(dead) {
             if !d && node.knowledge(c) == Knowledge::Unknown {
                 node.presume_seen(c);
