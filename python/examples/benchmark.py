@@ -2,6 +2,10 @@
 the PettingZoo ParallelEnv around it) and the batched BatchEnv, random actions.
 
     python python/examples/benchmark.py [--size 15] [--agents 4] [--envs 1024] [--seconds 3]
+        [--comm-range R|inf] [--loss-prob Q]
+
+With --comm-range every robot's map is its own and its turns go out as the radio planner's
+frames (docs/python.md, "The radio").
 
 Prints one Markdown table (BENCHMARKS.md, "The Python package").
 """
@@ -37,13 +41,15 @@ def main():
     ap.add_argument("--envs", type=int, default=1024)
     ap.add_argument("--seconds", type=float, default=3.0)
     ap.add_argument("--comm-range", default=None)
+    ap.add_argument("--loss-prob", type=float, default=0.0)
     a = ap.parse_args()
     comm = None if a.comm_range is None else (a.comm_range if a.comm_range == "inf" else int(a.comm_range))
+    radio = dict(comm_range=comm, loss_prob=a.loss_prob)
     rng = np.random.default_rng(0)
     rows = []
 
     # The extension's Env: one round per call, numpy in and out.
-    core = mazeswarm._mazeswarm.Env(size=a.size, agents=a.agents, comm_range=comm, max_rounds=200)
+    core = mazeswarm._mazeswarm.Env(size=a.size, agents=a.agents, **radio, max_rounds=200)
     acts = rng.integers(0, 5, size=(4096, a.agents))
     k = [0]
 
@@ -57,7 +63,7 @@ def main():
     rows.append(("Env.step (extension, one env)", n * a.agents, t, c, n))
 
     # The PettingZoo ParallelEnv: dicts in and out.
-    env = parallel_env(size=a.size, agents=a.agents, comm_range=comm, max_rounds=200)
+    env = parallel_env(size=a.size, agents=a.agents, **radio, max_rounds=200)
     env.reset(seed=1)
     names = env.possible_agents
     dicts = [dict(zip(names, map(int, r))) for r in acts]
@@ -84,7 +90,7 @@ def main():
     rows.append(("ParallelEnv.step + policy('cu_new') (one env)", n * a.agents, t, c, n))
 
     # The batch: every environment one round per call, on every core.
-    b = mazeswarm.BatchEnv(a.envs, size=a.size, agents=a.agents, comm_range=comm, max_rounds=200)
+    b = mazeswarm.BatchEnv(a.envs, size=a.size, agents=a.agents, **radio, max_rounds=200)
     bacts = [rng.integers(0, 5, size=(a.envs, a.agents)) for _ in range(8)]
 
     def batch_step():
@@ -96,7 +102,7 @@ def main():
     rows.append((f"BatchEnv.step ({a.envs} envs)", n * a.envs * a.agents, t, c, n))
 
     print(
-        f"{a.size}x{a.size}, {a.agents} robots, comm_range {a.comm_range}, random actions, "
+        f"{a.size}x{a.size}, {a.agents} robots, comm_range {a.comm_range}, loss_prob {a.loss_prob}, random actions, "
         f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}"
     )
     print()

@@ -1,6 +1,6 @@
 """Typed interface of the Rust extension ``mazeswarm._mazeswarm``."""
 
-from typing import List, Optional, Tuple, Union
+from typing import Dict, List, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -25,20 +25,33 @@ def methods() -> List[str]:
 def replay_json(text: str, name: str = "scenario") -> str:
     """The JSON line ``mazeswarm replay`` prints for a scenario's JSON."""
 
-def run_json(settings: str) -> str:
-    """The JSON line ``mazeswarm run --json`` prints for a JSON map of run's flags."""
+def run_json(settings: str, model: str = "ours") -> str:
+    """The JSON line ``mazeswarm run --json`` (``--model MODEL``) prints for a JSON map of
+    run's flags."""
 
 def sweep_json(
     methods: Optional[List[str]] = None,
     sizes: Optional[List[int]] = None,
     agents: Optional[List[int]] = None,
     obstacle_probs: Optional[List[float]] = None,
-    runs: int = 1000,
+    runs: Optional[int] = None,
     lambdas: Optional[List[float]] = None,
-    jgr_lambda: float = 0.8,
+    jgr_lambda: Optional[float] = None,
     view_range: int = 2,
     seed: int = 1,
     timing: bool = True,
+    preset: Optional[str] = None,
+    shard: Union[str, Tuple[int, int], None] = None,
+    energy: Optional[str] = None,
+    fail_rounds: Optional[List[int]] = None,
+    loss_probs: Optional[List[float]] = None,
+    comm_ranges: Optional[List[Union[int, str]]] = None,
+    comm_model: Optional[str] = None,
+    mtu: Optional[int] = None,
+    claim_expiry: Optional[int] = None,
+    zones: bool = False,
+    no_zones: bool = False,
+    presume: Optional[str] = None,
 ) -> str:
     """The runs of a sweep (the rows of ``runs.csv``) as a JSON list."""
 
@@ -55,6 +68,7 @@ class Explorer:
         lambda_: Optional[float] = None,
         hedac_alpha: Optional[float] = None,
         hedac_iterations: Optional[int] = None,
+        hedac_field: str = "f64",
         method_seed: int = 0,
         round_limit: Optional[int] = None,
     ) -> None: ...
@@ -93,6 +107,8 @@ class Env:
         view_range: int = 2,
         comm_range: Union[int, str, None] = None,
         comm_model: str = "manhattan",
+        loss_prob: float = 0.0,
+        mtu: Optional[int] = None,
         step_cost: float = 0.1,
         max_rounds: Optional[int] = None,
     ) -> None: ...
@@ -130,6 +146,10 @@ class Env:
     def invalid_moves(self) -> List[int]: ...
     @property
     def new_cells(self) -> List[int]: ...
+    @property
+    def heard(self) -> Optional[npt.NDArray[np.int64]]: ...
+    @property
+    def comm_stats(self) -> Optional[Dict[str, int]]: ...
 
 class BatchEnv:
     """``num_envs`` environments stepped together in Rust on every core."""
@@ -144,6 +164,8 @@ class BatchEnv:
         view_range: int = 2,
         comm_range: Union[int, str, None] = None,
         comm_model: str = "manhattan",
+        loss_prob: float = 0.0,
+        mtu: Optional[int] = None,
         step_cost: float = 0.1,
         max_rounds: Optional[int] = None,
     ) -> None: ...
@@ -180,6 +202,7 @@ class Planner:
         lambda_: Optional[float] = None,
         hedac_alpha: Optional[float] = None,
         hedac_iterations: Optional[int] = None,
+        hedac_field: str = "f64",
         method_seed: int = 0,
     ) -> None: ...
     def moves(self, env: Env) -> List[int]: ...

@@ -14,9 +14,13 @@ Every step is one round of the model: robot 0, 1, ... in turn moves (action 0 N,
 counted in ``infos[a]["invalid_moves"]``) and senses from where it stands. A robot's
 observation is its known map (``rows x cols`` int8: 0 unknown, 1 free, 2 wall) and its
 position ``(row, col)``. Without ``comm_range`` every robot's map is the team's (perfect
-communication, as in the paper); with one, a robot's map holds what it sensed plus what the
-robots it hears (within ``comm_range`` cells, Manhattan, or also in line of sight with
-``comm_model="los"``) knew at the end of each round.
+communication, as in the paper). With one, a robot's map holds what it sensed plus what it
+decoded from the radio frames it heard: every robot's turn (its position and the cells its
+sensing added) goes out as the radio planner's report frames (at most ``mtu`` bytes each,
+with the digest and catch-up exchange), heard within ``comm_range`` cells (Manhattan, or
+also in line of sight with ``comm_model="los"``) and lost with probability ``loss_prob``
+per frame and receiver; ``infos[a]["heard"]`` is the latest report robot ``a`` decoded from
+every robot, ``(row, col, round)`` (``-1`` where none).
 
 Reward of a robot in a step: the cells its own sensing added to its map, minus
 ``step_cost`` (default 0.1). The episode terminates when the team's map (the union of the
@@ -26,7 +30,8 @@ robots' maps) is complete or nothing unknown is reachable, and is truncated afte
 Settings: ``size`` (15), ``obstacle_prob`` (0.85), ``agents`` (4), ``seed`` (1, the maze
 of the first ``reset()`` without a seed; each further one takes the next seed),
 ``view_range`` (2), ``comm_range`` (None, a whole number of cells, or "inf"),
-``comm_model`` ("manhattan" or "los"), ``step_cost`` (0.1), ``max_rounds`` (None),
+``comm_model`` ("manhattan" or "los"), ``loss_prob`` (0), ``mtu`` (None: 64 bytes),
+``step_cost`` (0.1), ``max_rounds`` (None),
 ``render_mode`` (None or "rgb_array"), ``render_cell`` (16 px).
 """
 
@@ -60,6 +65,8 @@ class MazeswarmEnv(ParallelEnv):
         view_range: int = 2,
         comm_range: Optional[Any] = None,
         comm_model: str = "manhattan",
+        loss_prob: float = 0.0,
+        mtu: Optional[int] = None,
         step_cost: float = 0.1,
         max_rounds: Optional[int] = None,
         render_mode: Optional[str] = None,
@@ -77,6 +84,8 @@ class MazeswarmEnv(ParallelEnv):
             view_range=view_range,
             comm_range=comm_range,
             comm_model=comm_model,
+            loss_prob=loss_prob,
+            mtu=mtu,
             step_cost=step_cost,
             max_rounds=max_rounds,
         )
@@ -97,6 +106,7 @@ class MazeswarmEnv(ParallelEnv):
         self._observation_spaces = {a: self._obs_space for a in self.possible_agents}
         self._action_spaces = {a: self._act_space for a in self.possible_agents}
         self._started = False
+        self._radio = comm_range is not None
 
     def observation_space(self, agent: str) -> spaces.Space:
         """Every robot's: ``{"map": Box(0, 2, (rows, cols), int8), "position": Box(2,)}``."""
@@ -113,10 +123,15 @@ class MazeswarmEnv(ParallelEnv):
     def _infos(self) -> Dict[str, Dict[str, Any]]:
         invalid = self.core.invalid_moves
         new = self.core.new_cells
-        return {
+        infos = {
             a: {"invalid_moves": invalid[i], "new_cells": new[i]}
             for i, a in enumerate(self.possible_agents)
         }
+        if self._radio:
+            heard = self.core.heard
+            for i, a in enumerate(self.possible_agents):
+                infos[a]["heard"] = heard[i]
+        return infos
 
     def reset(
         self, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None

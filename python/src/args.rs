@@ -3,6 +3,7 @@
 //! that names the keyword: `size: 3 is too small: ...`.
 
 use mazeswarm_core::MethodKind;
+use mazeswarm_core::methods::{HedacField, Params};
 use pyo3::PyResult;
 
 use crate::value_error;
@@ -111,4 +112,58 @@ pub fn comm_range(r: Option<i64>) -> PyResult<Option<u32>> {
         })
     })
     .transpose()
+}
+
+/// `--mtu`: a frame size the wire format takes.
+pub fn mtu(m: i64) -> PyResult<usize> {
+    let (lo, hi) = (mazeswarm_core::wire::MIN_MTU, mazeswarm_core::wire::MAX_MTU);
+    usize::try_from(m)
+        .ok()
+        .filter(|m| (lo..=hi).contains(m))
+        .ok_or_else(|| {
+            bad(
+                "mtu",
+                format!("\"{m}\" is not an MTU: give a frame size of {lo} to {hi} bytes"),
+            )
+        })
+}
+
+/// `--hedac-field`: f64, f32 or fixed.
+pub fn hedac_field(s: &str) -> PyResult<HedacField> {
+    s.trim()
+        .parse()
+        .map_err(|e: mazeswarm_core::methods::UnknownField| bad("hedac_field", e))
+}
+
+/// A method's parameters from the keywords of `Explorer` and `policy`, checked as `run`
+/// checks them (`--lambda`, `--hedac-alpha`, `--hedac-iterations`, `--hedac-field`,
+/// `--method-seed`).
+pub fn params(
+    lambda_: Option<f64>,
+    hedac_alpha: Option<f64>,
+    hedac_iterations: Option<u32>,
+    hedac_field: &str,
+    method_seed: u64,
+) -> PyResult<Params> {
+    let d = Params::new();
+    if let Some(a) = hedac_alpha {
+        if !(a.is_finite() && a > 0.0) {
+            return Err(bad(
+                "hedac_alpha",
+                format!("{a} must be a finite number > 0"),
+            ));
+        }
+    }
+    let params = Params::new()
+        .with_lambda(lambda(lambda_)?)
+        .with_hedac(
+            hedac_alpha.unwrap_or(d.hedac_alpha),
+            hedac_iterations.unwrap_or(d.hedac_iterations),
+        )
+        .with_hedac_field(self::hedac_field(hedac_field)?)
+        .with_seed(method_seed);
+    params
+        .validate()
+        .map_err(|e| value_error(format!("method parameters: {e}")))?;
+    Ok(params)
 }

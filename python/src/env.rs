@@ -3,23 +3,23 @@
 //! team's order, as in the model; and the built-in methods as policies.
 //!
 //! Without a radio range every robot's map is the team's (the paper's perfect
-//! communication). With one, every robot has its own map: what it sensed, plus, after every
-//! round, what the robots it hears (`mazeswarm_sim::radio::Comm::hears`: the radio's range
-//! and model, Manhattan or line of sight) knew at the end of that round. This is a simpler
-//! exchange than the decentralized runs' frames (docs/python.md says how it differs).
+//! communication). With one, every robot has its own map: what it sensed, plus what it
+//! decoded from the frames it heard — every robot's turn goes out as the radio planner's
+//! report frames (core's `Link`, the host's air with its range, model and losses:
+//! [`crate::radio`]).
 //!
 //! [`Env`] is one environment, [`BatchEnv`] many stepped at once on every core (numpy in,
 //! numpy out), [`Planner`] a built-in method's moves for an environment's robots.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use mazeswarm_core::grid::{Dir, Grid, Terrain};
+use mazeswarm_core::grid::{Dir, Grid};
 use mazeswarm_core::map::KnownMap;
 use mazeswarm_core::methods::Params;
 use mazeswarm_core::patch::Patch;
-use mazeswarm_core::sense::{free_run, sense};
+use mazeswarm_core::sense::sense;
 use mazeswarm_core::{AnyMethod, Cell, Config, Knowledge, MethodKind};
-use mazeswarm_sim::air::{Comm, CommModel};
+use mazeswarm_sim::air::{AirStats, Comm, CommModel};
 use mazeswarm_sim::sim::{Maze, RoundState};
 use mazeswarm_sim::tier::{InTier, Tier};
 use numpy::ndarray::{Array1, Array2, Array3, Array4};
@@ -27,10 +27,12 @@ use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArray3, PyArray4, PyReadonlyArray1, PyReadonlyArray2,
 };
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 
 use crate::explorer::{Planner as TeamPlanner, code};
+use crate::radio::{Radio, view_patch};
 use crate::tiered::{cells_of, grid_of, on_stack};
 use crate::{args, maze_array, value_error};
 
@@ -54,6 +56,8 @@ pub struct Settings {
     pub view_range: u8,
     /// The radio: `None`, every robot's map is the team's.
     pub comm: Option<Comm>,
+    /// With a radio: the probability that a frame is lost on its way to a receiver.
+    pub loss_prob: f64,
     /// Subtracted from every robot's reward every step.
     pub step_cost: f32,
     /// Rounds after which an episode is truncated (`None`: core's default round limit).
@@ -72,8 +76,9 @@ pub struct Status {
 
 /// The world of one environment, in any tier.
 pub trait World: Send + Sync {
-    /// A new episode on `maze` from `starts`; every robot senses from its start.
-    fn reset(&mut self, maze: &Maze, starts: &[(usize, usize)]) -> Result<(), String>;
+    /// A new episode on `maze` from `starts` (the radio's losses seeded by `seed`); every
+    /// robot senses from its start.
+    fn reset(&mut self, maze: &Maze, starts: &[(usize, usize)], seed: u64) -> Result<(), String>;
     /// One round: robot `i` plays `actions[i]` (anything but 0..=4 is an invalid move);
     /// its reward is written to `rewards[i]`.
     fn step(&mut self, actions: &[u8], rewards: &mut [f32]) -> Status;
@@ -97,6 +102,11 @@ pub trait World: Send + Sync {
     fn planner(&self, kind: MethodKind, params: &Params) -> Result<Box<dyn Shadow>, String>;
     /// Robot positions after every round since the reset, flattened.
     fn history(&self) -> &[Cell];
+    /// With a radio: what the air carried in this episode.
+    fn comm_stats(&self) -> Option<AirStats>;
+    /// With a radio: for every robot, the latest report it heard from every robot (its own
+    /// for itself) as `(row, col, round)`, `-1`s where none; `agents x agents x 3`.
+    fn heard(&self, out: &mut [i64]);
 }
 
 /// A built-in method's planner kept in step with an environment's episode.
@@ -108,11 +118,13 @@ pub trait Shadow: Send + Sync {
     fn moves(&mut self) -> Vec<u8>;
 }
 
-struct Ws<const C: usize> {
+struct Ws<const C: usize, const A: usize, const W: usize> {
     s: Settings,
     truth: Grid<C>,
-    /// One map (the team's) or one per robot.
+    /// Without a radio: the team's map (one).
     maps: Vec<KnownMap<C>>,
+    /// With a radio: every robot's map and link, and the air.
+    radio: Option<Radio<C, A, W>>,
     /// With a radio: the union of the robots' maps.
     union: Option<KnownMap<C>>,
     starts: Vec<Cell>,
@@ -133,12 +145,13 @@ struct Ws<const C: usize> {
     stack: Vec<Cell>,
 }
 
-impl<const C: usize> Ws<C> {
+impl<const C: usize, const A: usize, const W: usize> Ws<C, A, W> {
     fn new(s: Settings) -> Self {
         Ws {
             s,
             truth: Grid::empty(),
             maps: Vec::new(),
+            radio: None,
             union: None,
             starts: Vec::new(),
             pos: Vec::new(),
@@ -216,48 +229,77 @@ impl<const C: usize> Ws<C> {
         false
     }
 
-    /// After a round: every robot's map takes what the robots it hears knew.
-    fn exchange(&mut self, comm: &Comm) {
-        let n = self.pos.len();
-        let before = self.maps.clone();
-        let dims = self.truth.dims();
-        for (i, dst) in self.maps.iter_mut().enumerate().take(n) {
-            for (j, src) in before.iter().enumerate() {
-                if i == j || !comm.hears(&self.truth, self.pos[j], self.pos[i]) {
-                    continue;
-                }
-                for c in dims.cells() {
-                    if dst.is_unknown(c) {
-                        match src.knowledge(c) {
-                            Knowledge::Free => {
-                                dst.learn(c, Terrain::Free);
-                            }
-                            Knowledge::Wall => {
-                                dst.learn(c, Terrain::Wall);
-                            }
-                            Knowledge::Unknown => {}
-                        }
+    /// Robot `i`'s map: its own with a radio, else the team's.
+    fn map(&self, i: usize) -> &KnownMap<C> {
+        match &self.radio {
+            Some(r) => &r.robots[i].ear.map,
+            None => &self.maps[0],
+        }
+    }
+
+    /// Robot `i` senses from where it stands: into its own map (and, with a radio, the
+    /// union, and its report goes out on the air). The cells its map learned, and whether
+    /// the team's map learned any.
+    fn sense_and_tell(&mut self, i: usize) -> (usize, bool) {
+        let at = self.pos[i];
+        let range = self.s.view_range;
+        match self.radio.as_mut() {
+            None => {
+                let m = &mut self.maps[0];
+                let before = m.unknown_count();
+                let Ok(()) = sense(m.as_mut_view(), &mut self.truth, i, at, range);
+                let new = before - m.unknown_count();
+                (new, new > 0)
+            }
+            Some(radio) => {
+                let mut learned = view_patch(&self.truth, at, range);
+                let m = &mut radio.robots[i].ear.map;
+                for (c, _) in learned.iter() {
+                    if !m.is_unknown(c) {
+                        learned.remove(c);
                     }
                 }
+                let before = m.unknown_count();
+                let Ok(()) = sense(m.as_mut_view(), &mut self.truth, i, at, range);
+                let new = before - m.unknown_count();
+                let mut team = false;
+                if let Some(u) = self.union.as_mut() {
+                    let before = u.unknown_count();
+                    let Ok(()) = sense(u.as_mut_view(), &mut self.truth, i, at, range);
+                    team = u.unknown_count() < before;
+                }
+                radio.report(&self.truth, i, learned, &self.pos);
+                (new, team)
             }
         }
     }
 }
 
-impl<const C: usize> World for Ws<C> {
-    fn reset(&mut self, maze: &Maze, starts: &[(usize, usize)]) -> Result<(), String> {
+impl<const C: usize, const A: usize, const W: usize> World for Ws<C, A, W> {
+    fn reset(&mut self, maze: &Maze, starts: &[(usize, usize)], seed: u64) -> Result<(), String> {
         self.truth = grid_of(maze).map_err(|e| e.to_string())?;
         let dims = self.truth.dims();
         self.starts = cells_of(dims, starts).map_err(|e| e.to_string())?;
         self.pos.clone_from(&self.starts);
-        let maps = if self.s.comm.is_some() {
-            self.pos.len()
-        } else {
-            1
-        };
         let fresh = KnownMap::<C>::new(dims).ok_or("the maze does not fit its tier")?;
-        self.maps = vec![fresh.clone(); maps];
-        self.union = self.s.comm.map(|_| fresh);
+        match self.s.comm {
+            Some(comm) => {
+                self.maps.clear();
+                self.radio = Some(Radio::new(
+                    comm,
+                    self.s.loss_prob,
+                    seed,
+                    self.pos.len(),
+                    &fresh,
+                )?);
+                self.union = Some(fresh);
+            }
+            None => {
+                self.maps = vec![fresh];
+                self.radio = None;
+                self.union = None;
+            }
+        }
         self.invalid = vec![0; self.pos.len()];
         self.new_cells = vec![0; self.pos.len()];
         self.rounds = 0;
@@ -268,16 +310,12 @@ impl<const C: usize> World for Ws<C> {
             .unwrap_or(Config::default_round_limit(dims));
         self.history.clear();
         self.witness = None;
-        let range = self.s.view_range;
-        for (i, &p) in self.pos.iter().enumerate() {
-            let m = if maps > 1 { i } else { 0 };
-            let Ok(()) = sense(self.maps[m].as_mut_view(), &mut self.truth, i, p, range);
-            if let Some(u) = self.union.as_mut() {
-                let Ok(()) = sense(u.as_mut_view(), &mut self.truth, i, p, range);
-            }
+        // Round 0: every robot's first view from its start (its first report).
+        if let Some(r) = self.radio.as_mut() {
+            r.begin_round(0);
         }
-        if let Some(comm) = self.s.comm {
-            self.exchange(&comm);
+        for i in 0..self.pos.len() {
+            self.sense_and_tell(i);
         }
         self.status = Status {
             terminated: self.team().is_complete() || !self.unknown_reachable(),
@@ -292,9 +330,10 @@ impl<const C: usize> World for Ws<C> {
             return self.status;
         }
         let dims = self.truth.dims();
-        let range = self.s.view_range;
-        let per_robot = self.maps.len() > 1;
         let mut learned = false;
+        if let Some(r) = self.radio.as_mut() {
+            r.begin_round(self.rounds + 1);
+        }
         for i in 0..self.pos.len() {
             let from = self.pos[i];
             let a = actions.get(i).copied().unwrap_or(STAY);
@@ -314,18 +353,8 @@ impl<const C: usize> World for Ws<C> {
                 Some(None) => {}
                 None => self.invalid[i] += 1,
             }
-            let at = self.pos[i];
-            let m = &mut self.maps[if per_robot { i } else { 0 }];
-            let before = m.unknown_count();
-            let Ok(()) = sense(m.as_mut_view(), &mut self.truth, i, at, range);
-            let new = before - m.unknown_count();
-            if let Some(u) = self.union.as_mut() {
-                let before = u.unknown_count();
-                let Ok(()) = sense(u.as_mut_view(), &mut self.truth, i, at, range);
-                learned |= u.unknown_count() < before;
-            } else {
-                learned |= new > 0;
-            }
+            let (new, team) = self.sense_and_tell(i);
+            learned |= team;
             self.new_cells[i] = new as u32;
             if let Some(r) = rewards.get_mut(i) {
                 *r = new as f32 - self.s.step_cost;
@@ -333,9 +362,6 @@ impl<const C: usize> World for Ws<C> {
         }
         self.rounds += 1;
         self.history.extend_from_slice(&self.pos);
-        if let Some(comm) = self.s.comm {
-            self.exchange(&comm);
-        }
         // What is unknown can only stop being reachable when something was learned.
         let explored = self.team().is_complete() || (learned && !self.unknown_reachable());
         self.status = Status {
@@ -348,9 +374,9 @@ impl<const C: usize> World for Ws<C> {
     fn observe(&self, maps: &mut [i8], pos: &mut [i64]) {
         let dims = self.truth.dims();
         let cells = dims.len();
-        let per_robot = self.maps.len() > 1;
+        let per_robot = self.radio.is_some();
         for (i, out) in maps.chunks_exact_mut(cells).enumerate() {
-            let m = &self.maps[if per_robot { i } else { 0 }];
+            let m = self.map(i);
             for (o, c) in out.iter_mut().zip(dims.cells()) {
                 *o = code(m.knowledge(c));
             }
@@ -423,6 +449,26 @@ impl<const C: usize> World for Ws<C> {
     fn history(&self) -> &[Cell] {
         &self.history
     }
+
+    fn comm_stats(&self) -> Option<AirStats> {
+        self.radio.as_ref().map(Radio::stats)
+    }
+
+    fn heard(&self, out: &mut [i64]) {
+        let Some(radio) = &self.radio else {
+            return;
+        };
+        let dims = self.truth.dims();
+        let n = self.pos.len();
+        for (robot, rows) in radio.robots.iter().zip(out.chunks_exact_mut(3 * n)) {
+            for (h, o) in robot.heard.iter().zip(rows.chunks_exact_mut(3)) {
+                let v = h.map_or([-1, -1, -1], |(c, r)| {
+                    [dims.row(c) as i64, dims.col(c) as i64, i64::from(r)]
+                });
+                o.copy_from_slice(&v);
+            }
+        }
+    }
 }
 
 struct MakeWorld(Settings);
@@ -431,7 +477,7 @@ impl InTier for MakeWorld {
     type Output = Box<dyn World>;
 
     fn run<const C: usize, const A: usize, const W: usize>(self) -> Self::Output {
-        Box::new(Ws::<C>::new(self.0))
+        Box::new(Ws::<C, A, W>::new(self.0))
     }
 }
 
@@ -483,24 +529,7 @@ struct Sh<const C: usize, const A: usize> {
 impl<const C: usize, const A: usize> Sh<C, A> {
     /// What a robot at `at` senses: the cells of core's `sense` from there, as a patch.
     fn view(&self, at: Cell) -> Patch {
-        let dims = self.truth.dims();
-        let range = self.range;
-        let mut p = Patch::around(dims, at);
-        p.insert(at, Terrain::Free);
-        for dir in Dir::RAYS {
-            let free = usize::from(free_run(&self.truth, at, dir, range));
-            for k in 1..=free {
-                if let Some(c) = dims.offset(at, dir, k) {
-                    p.insert(c, Terrain::Free);
-                }
-            }
-            if free < usize::from(range) {
-                if let Some(c) = dims.offset(at, dir, free + 1) {
-                    p.insert(c, Terrain::Wall);
-                }
-            }
-        }
-        p
+        view_patch(&self.truth, at, self.range)
     }
 }
 
@@ -562,6 +591,8 @@ fn settings(
     view_range: i64,
     comm_range: Option<&Bound<'_, PyAny>>,
     comm_model: &str,
+    loss_prob: f64,
+    mtu: Option<i64>,
     step_cost: f32,
     max_rounds: Option<u32>,
 ) -> PyResult<Settings> {
@@ -596,6 +627,32 @@ fn settings(
             })
         }
     };
+    let loss_prob = args::prob("loss_prob", loss_prob)?;
+    let comm = match (comm, mtu) {
+        (Some(c), Some(m)) => Some(Comm {
+            mtu: args::mtu(m)?,
+            ..c
+        }),
+        (c, _) => c,
+    };
+    if comm.is_none() {
+        // Without a range every robot's map is the team's: no frames to size or lose.
+        if mtu.is_some() {
+            return Err(value_error(
+                "mtu: sizes the radio's frames, and this environment has none: give comm_range too (or leave mtu out)",
+            ));
+        }
+        if loss_prob > 0.0 {
+            return Err(value_error(
+                "loss_prob: loses the radio's frames, and this environment has none: give comm_range too (or leave loss_prob out)",
+            ));
+        }
+    } else if view_range > mazeswarm_core::robot::MAX_VIEW_RANGE {
+        return Err(value_error(format!(
+            "view_range: {view_range} is larger than a radio robot's limit {} (a turn's news must fit one report; without comm_range the environment takes up to the maze's side)",
+            mazeswarm_core::robot::MAX_VIEW_RANGE
+        )));
+    }
     if !step_cost.is_finite() {
         return Err(value_error(format!(
             "step_cost: {step_cost} is not a finite number"
@@ -610,6 +667,7 @@ fn settings(
         agents: args::agents(agents)?,
         view_range,
         comm,
+        loss_prob,
         step_cost,
         max_rounds,
     })
@@ -660,7 +718,8 @@ type StepOut<'py> = (
 impl Env {
     #[new]
     #[pyo3(signature = (size = 15, obstacle_prob = 0.85, agents = 4, seed = 1, view_range = 2,
-        comm_range = None, comm_model = "manhattan", step_cost = 0.1, max_rounds = None))]
+        comm_range = None, comm_model = "manhattan", loss_prob = 0.0, mtu = None, step_cost = 0.1,
+        max_rounds = None))]
     #[allow(
         clippy::too_many_arguments,
         reason = "the keywords of the Python constructor"
@@ -673,6 +732,8 @@ impl Env {
         view_range: i64,
         comm_range: Option<&Bound<'_, PyAny>>,
         comm_model: &str,
+        loss_prob: f64,
+        mtu: Option<i64>,
         step_cost: f32,
         max_rounds: Option<u32>,
     ) -> PyResult<Self> {
@@ -683,6 +744,8 @@ impl Env {
             view_range,
             comm_range,
             comm_model,
+            loss_prob,
+            mtu,
             step_cost,
             max_rounds,
         )?;
@@ -690,7 +753,7 @@ impl Env {
         let tier = tier_of(&s).map_err(value_error)?;
         let mut world = tier.dispatch(MakeWorld(s));
         let (maze, starts) = episode(&s, seed).map_err(value_error)?;
-        world.reset(&maze, &starts).map_err(value_error)?;
+        world.reset(&maze, &starts, seed).map_err(value_error)?;
         Ok(Env {
             s,
             world,
@@ -712,7 +775,9 @@ impl Env {
             None => self.seed.wrapping_add(1),
         };
         let (maze, starts) = episode(&self.s, seed).map_err(value_error)?;
-        self.world.reset(&maze, &starts).map_err(value_error)?;
+        self.world
+            .reset(&maze, &starts, seed)
+            .map_err(value_error)?;
         self.maze = maze;
         self.starts = starts;
         self.seed = seed;
@@ -845,6 +910,41 @@ impl Env {
     fn new_cells(&self) -> Vec<u32> {
         self.world.new_cells().to_vec()
     }
+
+    /// With a comm range: for every robot, the latest report it decoded from every robot
+    /// (its own for itself) as (row, col, round), -1s where none, an `agents x agents x 3`
+    /// int64 array; None without a radio.
+    #[getter]
+    fn heard<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray3<i64>>> {
+        self.world.comm_stats()?;
+        let a = self.s.agents;
+        let mut out = Array3::<i64>::from_elem((a, a, 3), -1);
+        if let Some(o) = out.as_slice_mut() {
+            self.world.heard(o);
+        }
+        Some(out.into_pyarray(py))
+    }
+
+    /// With a comm range: what the air carried in this episode (frames, bytes and cells
+    /// sent, digests, frames received, dropped on the way, rejected by a receiver, cells
+    /// caught up), as a dict; None without a radio.
+    #[getter]
+    fn comm_stats<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(st) = self.world.comm_stats() else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("frames", st.frames)?;
+        d.set_item("bytes", st.bytes)?;
+        d.set_item("cells", st.cells)?;
+        d.set_item("digests", st.digests)?;
+        d.set_item("received", st.received)?;
+        d.set_item("bytes_received", st.bytes_received)?;
+        d.set_item("dropped", st.dropped)?;
+        d.set_item("rejected", st.rejected)?;
+        d.set_item("cells_caught_up", st.cells_caught_up)?;
+        Ok(Some(d))
+    }
 }
 
 /// `num_envs` environments stepped together in Rust on every core. Environment k's first
@@ -878,7 +978,7 @@ impl BatchEnv {
             .zip(self.seeds.par_iter())
             .try_for_each(|(w, &seed)| {
                 let (maze, starts) = episode(&s, seed)?;
-                w.reset(&maze, &starts)
+                w.reset(&maze, &starts, seed)
             })
     }
 
@@ -895,8 +995,8 @@ impl BatchEnv {
 impl BatchEnv {
     #[new]
     #[pyo3(signature = (num_envs, size = 15, obstacle_prob = 0.85, agents = 4, seed = 1,
-        view_range = 2, comm_range = None, comm_model = "manhattan", step_cost = 0.1,
-        max_rounds = None))]
+        view_range = 2, comm_range = None, comm_model = "manhattan", loss_prob = 0.0, mtu = None,
+        step_cost = 0.1, max_rounds = None))]
     #[allow(
         clippy::too_many_arguments,
         reason = "the keywords of the Python constructor"
@@ -910,6 +1010,8 @@ impl BatchEnv {
         view_range: i64,
         comm_range: Option<&Bound<'_, PyAny>>,
         comm_model: &str,
+        loss_prob: f64,
+        mtu: Option<i64>,
         step_cost: f32,
         max_rounds: Option<u32>,
     ) -> PyResult<Self> {
@@ -923,6 +1025,8 @@ impl BatchEnv {
             view_range,
             comm_range,
             comm_model,
+            loss_prob,
+            mtu,
             step_cost,
             max_rounds,
         )?;
@@ -1015,7 +1119,7 @@ impl BatchEnv {
                     if st.terminated || st.truncated {
                         *seed = seed.wrapping_add(n);
                         let (maze, starts) = episode(&s, *seed)?;
-                        w.reset(&maze, &starts)?;
+                        w.reset(&maze, &starts, *seed)?;
                     }
                     w.observe(m, p);
                     Ok(())
@@ -1075,23 +1179,22 @@ pub struct Planner {
 impl Planner {
     #[new]
     #[pyo3(signature = (method = "cu_new", *, lambda_ = None, hedac_alpha = None,
-        hedac_iterations = None, method_seed = 0))]
+        hedac_iterations = None, hedac_field = "f64", method_seed = 0))]
     fn new(
         method: &str,
         lambda_: Option<f64>,
         hedac_alpha: Option<f64>,
         hedac_iterations: Option<u32>,
+        hedac_field: &str,
         method_seed: u64,
     ) -> PyResult<Self> {
-        let d = Params::new();
-        let params = Params::new()
-            .with_lambda(args::lambda(lambda_)?)
-            .with_hedac(
-                hedac_alpha.unwrap_or(d.hedac_alpha),
-                hedac_iterations.unwrap_or(d.hedac_iterations),
-            )
-            .with_seed(method_seed);
-        params.validate().map_err(value_error)?;
+        let params = args::params(
+            lambda_,
+            hedac_alpha,
+            hedac_iterations,
+            hedac_field,
+            method_seed,
+        )?;
         Ok(Planner {
             kind: args::method(method)?,
             params,

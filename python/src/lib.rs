@@ -3,8 +3,11 @@
 //!
 //! - [`args`]: the checks of the CLI's flags, with the CLI's messages, as `ValueError`s;
 //! - [`explorer`]: the stepping `Explorer`, one round a call;
-//! - [`env`]: the world of the PettingZoo environment (moves from outside, sensing, the
-//!   range-limited exchange of maps), single and batched, and the planners as policies;
+//! - [`env`]: the world of the PettingZoo environment (moves from outside, sensing, and
+//!   with a comm range every robot's own map), single and batched, and the planners as
+//!   policies;
+//! - [`radio`]: the environment's robots' turns as the radio planner's frames (core's
+//!   `Link`, the host's air);
 //! - [`runs`]: `run`, `replay` and `sweep` over the host's run entry.
 //!
 //! The Python package `mazeswarm` (beside this crate) wraps it; its `.pyi` stubs are the
@@ -15,6 +18,7 @@
 pub mod args;
 pub mod env;
 pub mod explorer;
+pub mod radio;
 pub mod runs;
 pub mod tiered;
 

@@ -6,11 +6,15 @@ import mazeswarm
 from mazeswarm.env import parallel_env
 
 
-def test_batch_equals_single_envs():
+import pytest
+
+
+@pytest.mark.parametrize("radio", [dict(), dict(comm_range=2), dict(comm_range=3, loss_prob=0.3)])
+def test_batch_equals_single_envs(radio):
     n, agents = 5, 3
-    b = mazeswarm.BatchEnv(n, size=11, agents=agents, seed=10, comm_range=2, step_cost=0.5, max_rounds=60)
+    b = mazeswarm.BatchEnv(n, size=11, agents=agents, seed=10, step_cost=0.5, max_rounds=60, **radio)
     maps, pos = b.reset(seed=10)
-    singles = [mazeswarm._mazeswarm.Env(size=11, agents=agents, seed=10 + k, comm_range=2, step_cost=0.5, max_rounds=60) for k in range(n)]
+    singles = [mazeswarm._mazeswarm.Env(size=11, agents=agents, seed=10 + k, step_cost=0.5, max_rounds=60, **radio) for k in range(n)]
     for k, e in enumerate(singles):
         m, p = e.reset(10 + k)
         assert np.array_equal(maps[k], m) and np.array_equal(pos[k], p)

@@ -345,6 +345,52 @@ impl Air {
     }
 }
 
+/// The air of a radio run ([`Air`]) for code outside this crate: the Python package's
+/// environment, whose robots are moved by a policy but talk through the radio planner's
+/// links, puts their frames on this channel so that the same range, model and losses decide
+/// who hears them. It only forwards to [`Air`].
+pub struct Channel(Air);
+
+impl std::fmt::Debug for Channel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Channel")
+            .field("comm", &self.0.comm)
+            .field("loss", &self.0.loss)
+            .field("stats", &self.0.stats)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Channel {
+    /// [`Air::new`]: frames lost with probability `loss` per frame and receiver, drawn from
+    /// a source seeded by `seed`.
+    pub fn new(comm: Comm, loss: f64, seed: u64) -> Self {
+        Channel(Air::new(comm, loss, seed))
+    }
+
+    /// [`Air::stats`]: what was carried so far.
+    pub fn stats(&self) -> AirStats {
+        self.0.stats()
+    }
+
+    /// [`Air::carry`]: robot `sender` has just sent `frames` (its link counted them from
+    /// `sent.0` to `sent.1`) from where the robots are now (`pos`); every robot that hears a
+    /// frame, and is not `deaf`, takes it in.
+    #[allow(clippy::too_many_arguments)]
+    pub fn carry<const C: usize, N: Node<C>>(
+        &mut self,
+        grid: &Grid<C>,
+        sender: usize,
+        frames: &[Vec<u8>],
+        sent: (LinkStats, LinkStats),
+        nodes: &mut [N],
+        pos: &[Cell],
+        deaf: &[bool],
+    ) -> Result<(), N::Error> {
+        self.0.carry(grid, sender, frames, sent, nodes, pos, deaf)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
