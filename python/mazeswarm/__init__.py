@@ -114,25 +114,36 @@ def policy(method: str = "cu_new", **params: Any) -> Policy:
 
 def run(**settings: Any) -> Dict[str, Any]:
     """One exploration of a generated maze with the keywords of ``mazeswarm run``, its flags
-    with ``_`` for ``-``: ``method``, ``size``, ``obstacle_prob``, ``agents``, ``seed``,
-    ``view_range``, ``lambda_``, ``hedac_alpha``, ``hedac_iterations``, ``hedac_field``,
-    ``method_seed``, ``fail`` (a list of ``(robot, round)``), ``loss_prob``, and the radio's
-    ``decentralized``, ``comm_range`` (cells, ``"inf"`` or ``"quarter"``), ``comm_model``,
-    ``mtu``, ``claim_expiry``, ``zones``, ``presume``; ``energy``. Returns the dict
-    ``mazeswarm run --json`` prints for the same flags."""
+    with ``_`` for ``-``: ``method``, ``model`` (``"ours"`` or ``"p2"``, the follow-up
+    paper's model), ``size``, ``obstacle_prob``, ``agents``, ``seed``, ``view_range``,
+    ``lambda_``, ``hedac_alpha``, ``hedac_iterations``, ``hedac_field`` (``"f64"``, ``"f32"``
+    or ``"fixed"``), ``method_seed``, ``fail`` (a list of ``(robot, round)``), ``loss_prob``,
+    and the radio's ``decentralized``, ``comm_range`` (cells, ``"inf"`` or ``"quarter"``),
+    ``comm_model``, ``mtu``, ``claim_expiry``, ``zones``, ``presume``; ``energy``. Returns the
+    dict ``mazeswarm run --json`` prints for the same flags. (``--render``, ``--view-of``,
+    ``--gif`` and ``--json`` are the command line's outputs, not keywords.)"""
     if "lambda_" in settings:
         settings["lambda"] = settings.pop("lambda_")
-    return json.loads(_mazeswarm.run_json(json.dumps(settings)))
+    model = settings.pop("model", "ours")
+    if not isinstance(model, str):
+        raise ValueError(f"model: {model!r} is not a model (ours or p2)")
+    return json.loads(_mazeswarm.run_json(json.dumps(settings), model))
 
 
 def sweep(as_frame: Optional[bool] = None, **settings: Any) -> Any:
     """The paired experiment of ``mazeswarm sweep``, with its flags' defaults (the paper's
-    protocol: 84,000 explorations, a few seconds) and keywords ``methods``, ``sizes``,
-    ``agents``, ``obstacle_probs`` (lists), ``runs``, ``lambdas``, ``jgr_lambda``,
-    ``view_range``, ``seed``, ``timing``. Its runs (the rows of ``runs.csv``, one dict per
-    run) as a list, or a pandas DataFrame when pandas is installed (``as_frame=None``) or
-    asked for (``as_frame=True``). The fault and radio conditions of ``sweep`` are not
-    among the keywords yet."""
+    protocol: 84,000 explorations, a few seconds) and its keywords, the flags with ``_`` for
+    ``-`` and lists for its comma-separated values: ``methods``, ``sizes``, ``agents``,
+    ``obstacle_probs``, ``runs``, ``lambdas``, ``jgr_lambda``, ``view_range``, ``seed``,
+    ``timing`` (a bool), ``preset`` (``"paper"``, ``"lambda-study"`` or ``"paper2"``),
+    ``shard`` (``"K/N"`` or ``(K, N)``), ``energy``; the faults ``fail_rounds`` and
+    ``loss_probs``; the radio's ``comm_ranges`` (cells, ``"inf"`` or ``"quarter"``),
+    ``comm_model``, ``mtu``, ``claim_expiry``, ``zones``, ``no_zones``, ``presume``. A bad
+    value, or one that would change nothing, is a ``ValueError`` with the CLI's message.
+    Its runs (the rows of ``runs.csv``, one dict per run) as a list, or a pandas DataFrame
+    when pandas is installed (``as_frame=None``) or asked for (``as_frame=True``).
+    (``--out``, ``--paper``, ``--threads`` and ``--resume`` are about the CLI's files and
+    threads, not keywords.)"""
     rows = json.loads(_mazeswarm.sweep_json(**settings))
     if as_frame is False:
         return rows

@@ -143,7 +143,8 @@ pub struct Explorer {
 impl Explorer {
     #[new]
     #[pyo3(signature = (maze, starts, method = "cu_new", *, view_range = 2, lambda_ = None,
-        hedac_alpha = None, hedac_iterations = None, method_seed = 0, round_limit = None))]
+        hedac_alpha = None, hedac_iterations = None, hedac_field = "f64", method_seed = 0,
+        round_limit = None))]
     #[allow(
         clippy::too_many_arguments,
         reason = "the keywords of the Python constructor"
@@ -156,19 +157,19 @@ impl Explorer {
         lambda_: Option<f64>,
         hedac_alpha: Option<f64>,
         hedac_iterations: Option<u32>,
+        hedac_field: &str,
         method_seed: u64,
         round_limit: Option<u32>,
     ) -> PyResult<Self> {
         let kind = args::method(method)?;
         let maze = maze_of(&maze)?;
-        let defaults = Params::new();
-        let params = Params::new()
-            .with_lambda(args::lambda(lambda_)?)
-            .with_hedac(
-                hedac_alpha.unwrap_or(defaults.hedac_alpha),
-                hedac_iterations.unwrap_or(defaults.hedac_iterations),
-            )
-            .with_seed(method_seed);
+        let params = args::params(
+            lambda_,
+            hedac_alpha,
+            hedac_iterations,
+            hedac_field,
+            method_seed,
+        )?;
         let config = Config::new()
             .with_view_range(args::view_range(view_range)?)
             .with_round_limit(round_limit);

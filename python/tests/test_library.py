@@ -72,3 +72,28 @@ def test_replay_of_a_file_and_a_dict_agree(tmp_path):
     a.pop("exploration_time_s"), b.pop("exploration_time_s")
     assert a == b
     assert a["method"] == "nf"
+
+
+def test_explorer_hedac_field_is_the_run():
+    # 15x15, 2 robots, seed 2: the three field types take different runs (54, 52, 361 rounds).
+    s = mazeswarm.generate_scenario(15, 0.85, 2, 2, "hedac")
+    maze = np.array([[c == "." for c in r] for r in s["maze"]])
+    seen = set()
+    for field in ("f64", "f32", "fixed"):
+        ex = mazeswarm.Explorer(maze, [tuple(p) for p in s["starts"]], "hedac", hedac_field=field)
+        ex.run()
+        ref = mazeswarm.run(method="hedac", hedac_field=field, size=15, agents=2, seed=2)
+        got = (ex.metrics["rounds"], ex.metrics["cost"])
+        assert got == (ref["rounds"], ref["cost"]), field
+        seen.add(got)
+    assert len(seen) == 3
+
+
+def test_explorer_bad_method_parameters():
+    maze = mazeswarm.generate_maze(9, 0.85, 1)
+    with pytest.raises(ValueError, match="hedac_field: "):
+        mazeswarm.Explorer(maze, [(1, 1)], "hedac", hedac_field="f16")
+    with pytest.raises(ValueError, match="hedac_alpha: -1"):
+        mazeswarm.Explorer(maze, [(1, 1)], "hedac", hedac_alpha=-1.0)
+    with pytest.raises(ValueError, match="hedac_field: "):
+        mazeswarm.policy("hedac", hedac_field="f16")

@@ -89,3 +89,96 @@ def test_sweep_bad_arguments():
         mazeswarm.sweep(methods=["nf", "nf"], runs=1)
     with pytest.raises(ValueError, match="size"):
         mazeswarm.sweep(sizes=[3], runs=1)
+
+
+def test_run_model_p2_is_the_cli(cli):
+    r = mazeswarm.run(model="p2", method="cu_new", agents=4, seed=2)
+    code, out, err = run_cli(cli, "run", "--model", "p2", "--agents", "4", "--seed", "2", "--json")
+    assert code == 0, err
+    assert r == json.loads(out)
+    with pytest.raises(ValueError, match="does not work with model p2"):
+        mazeswarm.run(model="p2", comm_range=3)
+    with pytest.raises(ValueError, match="is not a model"):
+        mazeswarm.run(model="p3")
+
+
+def test_run_hedac_field_is_the_cli(cli):
+    r = mazeswarm.run(method="hedac", hedac_field="fixed", agents=2, seed=3, size=11)
+    code, out, err = run_cli(
+        cli, "run", "--method", "hedac", "--hedac-field", "fixed", "--agents", "2",
+        "--seed", "3", "--size", "11", "--json",
+    )
+    assert code == 0, err
+    c = json.loads(out)
+    assert (r["rounds"], r["cost"], r["trace_checksum"]) == (c["rounds"], c["cost"], c["trace_checksum"])
+
+
+# Faults and radio: every keyword of `mazeswarm sweep`'s faults and radio at once.
+RADIO_SWEEP = dict(
+    methods=["cu_new", "nf"], agents=[2, 3], obstacle_probs=[0.85], runs=2, sizes=[11],
+    timing=False, fail_rounds=[6], loss_probs=[0.2], comm_ranges=[2, "inf"],
+    comm_model="los", mtu=32, claim_expiry=5, zones=True,
+)
+RADIO_FLAGS = [
+    "--methods", "cu_new,nf", "--agents", "2,3", "--obstacle-probs", "0.85", "--runs", "2",
+    "--sizes", "11", "--timing", "off", "--fail-rounds", "6", "--loss-probs", "0.2",
+    "--comm-ranges", "2,inf", "--comm-model", "los", "--mtu", "32", "--claim-expiry", "5",
+    "--zones",
+]
+
+
+def test_sweep_with_faults_and_radio_is_the_cli_sweep(cli, tmp_path):
+    rows = mazeswarm.sweep(as_frame=False, **RADIO_SWEEP)
+    code, _, err = run_cli(cli, "sweep", *RADIO_FLAGS, "--out", str(tmp_path))
+    assert code == 0, err
+    with open(tmp_path / "runs.csv", newline="") as f:
+        ref = list(csv.DictReader(f))
+    key = lambda r: (r["method"], int(r["agents"]), int(r["run"]), r["fault"])
+    mine = {key(r): r for r in rows}
+    # 2 methods x 2 team sizes x 2 runs x (none, fail0@6, range2, range2+loss0.2, rangeinf,
+    # rangeinf+loss0.2).
+    assert len(ref) == len(mine) == 2 * 2 * 2 * 6
+    faults = {r["fault"] for r in ref}
+    assert {"none", "fail0@6", "range2", "range2+loss0.2", "rangeinf", "rangeinf+loss0.2"} == faults
+    for r in ref:
+        m = mine[key(r)]
+        for col in ("rounds", "cost"):
+            assert int(r[col]) == m[col], (key(r), col)
+        assert r["stopped"] == m["stopped"]
+
+
+@pytest.mark.parametrize(
+    "kwargs, flags, phrase",
+    [
+        (dict(comm_model="los"), ["--comm-model", "los"], "sets the radio of the decentralized conditions"),
+        (dict(mtu=32), ["--mtu", "32"], "sets the radio of the decentralized conditions"),
+        (dict(loss_probs=[0.0]), ["--loss-probs", "0"], "is the loss-free condition"),
+        (dict(comm_ranges=[-1]), ["--comm-ranges=-1"], "is negative: give a whole number of cells"),
+        (dict(comm_ranges=["far"]), ["--comm-ranges", "far"], "is not a radio range"),
+        (dict(comm_ranges=[3, 3]), ["--comm-ranges", "3,3"], "lists 3 twice"),
+        (dict(comm_ranges=[3], mtu=10), ["--comm-ranges", "3", "--mtu", "10"], "is not an MTU"),
+        (dict(comm_ranges=[3], presume="all"), ["--comm-ranges", "3", "--presume", "all"], "presume mode"),
+        (dict(comm_ranges=[3], comm_model="air"), ["--comm-ranges", "3", "--comm-model", "air"], "is not a radio model"),
+        (dict(methods=["hedac"], comm_ranges=[3], zones=True),
+         ["--methods", "hedac", "--comm-ranges", "3", "--zones"], "has no effect on hedac"),
+        (dict(methods=["nf"], comm_ranges=[3], presume="oracle"),
+         ["--methods", "nf", "--comm-ranges", "3", "--presume", "oracle"], "has no effect on nf"),
+        (dict(loss_probs=[1.5]), ["--loss-probs", "1.5"], "is outside [0, 1]"),
+        (dict(shard="3/2"), ["--shard", "3/2"], "K must be in 1..=N"),
+        (dict(preset="paper2", runs=5), ["--preset", "paper2", "--runs", "5"], "fixes the protocol"),
+        (dict(sizes=[15, 14]), ["--sizes", "15,14"], "both make 15x15 mazes"),
+    ],
+)
+def test_sweep_errors_are_the_cli_messages(cli, tmp_path, kwargs, flags, phrase):
+    # runs=1 so that a check that failed to refuse would not start the paper's 84,000 runs.
+    if "preset" not in kwargs:
+        kwargs = dict(runs=1, **kwargs)
+        flags = ["--runs", "1", *flags]
+    with pytest.raises(ValueError) as e:
+        mazeswarm.sweep(**kwargs)
+    msg = str(e.value)
+    assert "\n" not in msg
+    assert phrase in msg, msg
+    code, _, err = run_cli(cli, "sweep", *flags, "--out", str(tmp_path / "o"))
+    assert code != 0
+    assert phrase in err, err
