@@ -345,10 +345,10 @@ impl Air {
     }
 }
 
-/// The air of a radio run ([`Air`]) for code outside this crate: the Python package's
+/// The air of a radio run (`Air`) for code outside this crate: the Python package's
 /// environment, whose robots are moved by a policy but talk through the radio planner's
 /// links, puts their frames on this channel so that the same range, model and losses decide
-/// who hears them. It only forwards to [`Air`].
+/// who hears them. It only forwards to `Air`.
 pub struct Channel(Air);
 
 impl std::fmt::Debug for Channel {
@@ -362,18 +362,18 @@ impl std::fmt::Debug for Channel {
 }
 
 impl Channel {
-    /// [`Air::new`]: frames lost with probability `loss` per frame and receiver, drawn from
+    /// `Air::new`: frames lost with probability `loss` per frame and receiver, drawn from
     /// a source seeded by `seed`.
     pub fn new(comm: Comm, loss: f64, seed: u64) -> Self {
         Channel(Air::new(comm, loss, seed))
     }
 
-    /// [`Air::stats`]: what was carried so far.
+    /// `Air::stats`: what was carried so far.
     pub fn stats(&self) -> AirStats {
         self.0.stats()
     }
 
-    /// [`Air::carry`]: robot `sender` has just sent `frames` (its link counted them from
+    /// `Air::carry`: robot `sender` has just sent `frames` (its link counted them from
     /// `sent.0` to `sent.1`) from where the robots are now (`pos`); every robot that hears a
     /// frame, and is not `deaf`, takes it in.
     #[allow(clippy::too_many_arguments)]
