@@ -252,21 +252,22 @@ impl<const C: usize, const A: usize, const W: usize> Ws<C, A, W> {
                 (new, new > 0)
             }
             Some(radio) => {
-                let mut learned = view_patch(&self.truth, at, range);
+                // What `sense` learns from here, once (its cells, then merged like `sense`
+                // merges them; a test checks the maps against the team map's `sense`).
+                let view = view_patch(&self.truth, at, range);
                 let m = &mut radio.robots[i].ear.map;
-                for (c, _) in learned.iter() {
-                    if !m.is_unknown(c) {
-                        learned.remove(c);
+                let mut learned = Patch::around(self.truth.dims(), at);
+                for (c, t) in view.iter() {
+                    if m.learn(c, t) {
+                        learned.insert(c, t);
                     }
                 }
-                let before = m.unknown_count();
-                let Ok(()) = sense(m.as_mut_view(), &mut self.truth, i, at, range);
-                let new = before - m.unknown_count();
+                let new = learned.len();
                 let mut team = false;
                 if let Some(u) = self.union.as_mut() {
-                    let before = u.unknown_count();
-                    let Ok(()) = sense(u.as_mut_view(), &mut self.truth, i, at, range);
-                    team = u.unknown_count() < before;
+                    for (c, t) in view.iter() {
+                        team |= u.learn(c, t);
+                    }
                 }
                 radio.report(&self.truth, i, learned, &self.pos);
                 (new, team)

@@ -46,7 +46,7 @@ def test_invalid_moves_are_counted_no_ops():
             assert infos[a]["invalid_moves"] == 1
             break
     else:
-        pytest.skip("no wall next to robot 0")
+        pytest.fail("no wall next to robot 0 at seed 3: choose another seed")
     # Onto the other robot: place them side by side is hard; an out-of-range action is invalid.
     obs, rew, *_ , infos = env.step({a: 4})
     assert infos[a]["invalid_moves"] == 1  # staying is valid

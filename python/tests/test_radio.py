@@ -73,6 +73,26 @@ def test_in_range_a_robot_gets_its_teammates_cells_through_frames():
     assert st["dropped"] == 0
 
 
+def test_in_range_every_map_is_the_team_map():
+    # Infinite range, no loss: every robot's map equals the map of the environment without a
+    # radio (one team map, sensed with core's `sense`), step by step on the same actions.
+    for seed in (1, 2, 3):
+        radio = Env(size=15, agents=4, seed=seed, comm_range="inf")
+        team = Env(size=15, agents=4, seed=seed)
+        mr, _ = radio.reset(seed)
+        mt, _ = team.reset(seed)
+        rng = np.random.default_rng(seed)
+        for _ in range(120):
+            assert all(np.array_equal(mr[i], mt[0]) for i in range(4))
+            acts = rng.integers(0, 5, size=4)
+            mr, pr, rr, ter, trr = radio.step(acts)
+            mt, pt, rt, tet, trt = team.step(acts)
+            assert np.array_equal(pr, pt) and (ter, trr) == (tet, trt)
+            if ter or trr:
+                break
+        assert radio.coverage == team.coverage
+
+
 def test_frames_are_at_most_the_mtu():
     small = Env(size=15, agents=4, seed=2, comm_range="inf", mtu=18)
     big = Env(size=15, agents=4, seed=2, comm_range="inf")
