@@ -25,7 +25,7 @@ use crate::grid::{Cell, Dims, Dir, Grid};
 use crate::map::{Knowledge, KnownMap};
 use crate::methods::{Method, MethodKind};
 use crate::patch::Patch;
-use crate::search::{Bfs, Blocking, Width};
+use crate::search::{Bfs, Blocking, Layout};
 use crate::sense::{AgentId, World, sense};
 use crate::team::Team;
 use crate::util::first_n;
@@ -179,7 +179,7 @@ impl World for NoWorld {
 /// its searches at width `S` (`u16`; `u8` for at most 255 cells halves their scratch, and
 /// decides the same: [`search`](crate::search)).
 #[derive(Clone, Debug)]
-pub struct Explorer<const CELLS: usize, const AGENTS: usize, M, S: Width = u16> {
+pub struct Explorer<const CELLS: usize, const AGENTS: usize, M, S: Layout = u16> {
     team: Team<CELLS, AGENTS>,
     method: M,
     bfs: Bfs<CELLS, S>,
@@ -203,7 +203,7 @@ pub struct Explorer<const CELLS: usize, const AGENTS: usize, M, S: Width = u16> 
     stop: Option<StopReason>,
 }
 
-impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
+impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Layout>
     Explorer<CELLS, AGENTS, M, S>
 {
     const CAPACITY_OK: () = assert!(AGENTS > 0, "AGENTS must be at least 1");
@@ -621,11 +621,11 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         }
         self.bfs
             .run_multi(&self.team.map, &starts, Blocking::NoAgents);
-        let dist = self.bfs.dist();
+        let bfs = &self.bfs;
         self.team
             .map
             .unknown_cells()
-            .filter(|c| dist.get(c.index()) == Some(&S::INF))
+            .filter(|&c| bfs.is_unreached(c))
             .count()
     }
 

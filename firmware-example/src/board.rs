@@ -9,7 +9,7 @@ use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::exception;
 use cortex_m_semihosting::{debug, hprintln};
 use mazeswarm_core::Method;
-use mazeswarm_core::search::Width;
+use mazeswarm_core::search::Layout;
 
 use crate::suite::{Case, run_case};
 
@@ -172,7 +172,7 @@ impl core::fmt::Display for Decimal {
 
 /// Runs every case with a fresh method from `make`, prints one line per case, then the
 /// memory figures, and exits (success only if every case was explored).
-pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<AGENTS, S>>(
+pub fn run_suite<const CELLS: usize, const AGENTS: usize, S: Layout, M: Method<AGENTS, S>>(
     name: &str,
     field: &str,
     cases: &[Case],

@@ -6,7 +6,7 @@
 use heapless::Vec;
 use mazeswarm_core::grid::{Cell, Grid};
 use mazeswarm_core::metrics::TraceHash;
-use mazeswarm_core::search::Width;
+use mazeswarm_core::search::Layout;
 use mazeswarm_core::{Config, Explorer, Method, SetupError, Step, StopReason, maze};
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -116,7 +116,7 @@ pub enum CaseError {
 }
 
 /// Runs `case` with the method `make` makes, reading `clock` around every agent step.
-pub fn run_case<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<AGENTS, S>>(
+pub fn run_case<const CELLS: usize, const AGENTS: usize, S: Layout, M: Method<AGENTS, S>>(
     case: &Case,
     make: impl FnOnce() -> M,
     clock: &mut dyn FnMut() -> u64,
@@ -145,7 +145,7 @@ pub fn make_world<const CELLS: usize, const AGENTS: usize>(
 /// Explores `world` from `starts` through a simulated fleet, one agent step at a time;
 /// `probe` measures the stack of every planner call made from this frame.
 #[inline(never)]
-pub fn explore<const CELLS: usize, const AGENTS: usize, S: Width, M: Method<AGENTS, S>>(
+pub fn explore<const CELLS: usize, const AGENTS: usize, S: Layout, M: Method<AGENTS, S>>(
     world: &Grid<CELLS>,
     starts: &[Cell],
     make: impl FnOnce() -> M,

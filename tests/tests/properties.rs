@@ -3,8 +3,8 @@
 
 use mazeswarm_core::grid::{Cell, Grid, Terrain};
 use mazeswarm_core::map::{Knowledge, KnownMap};
-use mazeswarm_core::methods::{AnyMethod, Params};
-use mazeswarm_core::search::{Bfs, Blocking, INF};
+use mazeswarm_core::methods::{AnyMethod, CuNew, FloodFill, Hedac, Nf, Params};
+use mazeswarm_core::search::{Bfs, Blocking, INF, Packed, PathRule, first_step, walk_back};
 use mazeswarm_core::{Config, Explorer, MethodKind, Step, StopReason, maze};
 use mazeswarm_tests::plain_bfs;
 use proptest::prelude::*;
@@ -247,6 +247,187 @@ proptest! {
                 prop_assert_eq!(wide.distance(c), narrow.distance(c));
             }
             prop_assert!(wide.reached(0..wide.reached_len()).eq(narrow.reached(0..narrow.reached_len())));
+        }
+    }
+}
+
+/// The capacity of the 64x64 firmware, whose searches are [`Packed`].
+const LARGE: usize = 4096;
+
+/// A random maze of side up to 63 with random knowledge and occupied cells, and a free start.
+fn packed_world(
+    size: usize,
+    p: f64,
+    seed: u64,
+    know: f64,
+    occ: f64,
+) -> (Grid<LARGE>, KnownMap<LARGE>, Vec<Cell>) {
+    let g: Grid<LARGE> =
+        maze::generate(size, size, p, &mut Xoshiro256PlusPlus::seed_from_u64(seed)).unwrap();
+    let d = g.dims();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x7a3);
+    let mut m: KnownMap<LARGE> = KnownMap::new(d).unwrap();
+    for c in d.cells() {
+        if mazeswarm_core::unit_f64(&mut rng) < know {
+            m.learn(c, g.terrain(c));
+        }
+        if g.is_free(c) && mazeswarm_core::unit_f64(&mut rng) < occ {
+            m.set_occupied(c, true);
+        }
+    }
+    let mut free: Vec<Cell> = d.cells().filter(|&c| g.is_free(c)).collect();
+    if free.is_empty() {
+        free.push(d.cell(1, 1).unwrap());
+    }
+    // Shuffled: the first cells serve as starts.
+    for i in (1..free.len()).rev() {
+        free.swap(i, (rng.next_u32() as usize) % (i + 1));
+    }
+    (g, m, free)
+}
+
+/// Step by step, `kind` with [`Packed`] searches against `u16` searches.
+fn packed_decides_as_u16<M>(
+    make: impl Fn() -> M,
+    g: &Grid<LARGE>,
+    starts: &[Cell],
+) -> Result<(), TestCaseError>
+where
+    M: mazeswarm_core::Method<16> + mazeswarm_core::Method<16, Packed>,
+{
+    let (mut g16, mut gp) = (g.clone(), g.clone());
+    let mut wide: Box<Explorer<LARGE, 16, M>> =
+        Box::new(Explorer::new(&g16, starts, make(), Config::default()).unwrap());
+    let mut packed: Box<Explorer<LARGE, 16, M, Packed>> =
+        Box::new(Explorer::new(&gp, starts, make(), Config::default()).unwrap());
+    loop {
+        let (Ok(a), Ok(b)) = (wide.step_agent(&mut g16), packed.step_agent(&mut gp));
+        prop_assert_eq!(a, b);
+        prop_assert_eq!(wide.positions(), packed.positions());
+        prop_assert_eq!(wide.goals(), packed.goals());
+        if let Step::Finished(_) = a {
+            break;
+        }
+    }
+    prop_assert_eq!(
+        (wide.rounds(), wide.cost()),
+        (packed.rounds(), packed.cost())
+    );
+    prop_assert_eq!(wide.unreachable_unknown(), packed.unreachable_unknown());
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// [`Packed`] searches (the distance modulo 3 beside the queue's entry) against plain
+    /// breadth-first search and `u16` searches, on mazes up to 63x63 with random knowledge
+    /// and occupied cells, agents blocking or not, from one start and from several: the same
+    /// cells reached in the same order (each level in order of distance, as the plain search
+    /// gives it), the same nearest level (distance and range) for a random acceptance, the
+    /// same distance to a goal, and walking back from cells of every distance the same paths
+    /// and first steps under every rule (the tie-breaks).
+    #[test]
+    fn packed_searches_equal_plain_and_u16_searches(
+        size in 5usize..=63,
+        p in prop_oneof![Just(0.15), Just(0.85), 0.0..=1.0f64],
+        seed in any::<u64>(),
+        know in 0.0..=1.0f64,
+        occ in 0.0..0.3f64,
+        starts in 1usize..=4,
+    ) {
+        let (_, m, free) = packed_world(size, p, seed, know, occ);
+        let d = m.dims();
+        let mut wide: Box<Bfs<LARGE>> = Box::new(Bfs::new());
+        let mut packed: Box<Bfs<LARGE, Packed>> = Box::new(Bfs::new());
+        let start = free[0];
+        let multi = &free[..starts.min(free.len())];
+        let rules = [PathRule::Snew, PathRule::Nswe, PathRule::Lex];
+        for blocking in [Blocking::Agents, Blocking::NoAgents] {
+            let open: Vec<bool> = d.cells().map(|c| m.is_passable(c, blocking == Blocking::Agents)).collect();
+            let plain = plain_bfs(d.rows(), d.cols(), &open, start.index());
+            wide.run(&m, start, blocking, None);
+            packed.run(&m, start, blocking, None);
+            let order: Vec<Cell> = packed.reached(0..packed.reached_len()).collect();
+            prop_assert!(order.iter().copied().eq(wide.reached(0..wide.reached_len())));
+            // Level order: the plain distances along the queue never fall, and every cell the
+            // plain search reaches is there.
+            let levels: Vec<u32> = order.iter().map(|c| plain[c.index()].unwrap()).collect();
+            prop_assert!(levels.windows(2).all(|w| w[0] <= w[1]));
+            prop_assert_eq!(order.len(), plain.iter().filter(|x| x.is_some()).count());
+            for c in d.cells() {
+                prop_assert_eq!(packed.is_unreached(c), plain[c.index()].is_none());
+                prop_assert_eq!(wide.is_unreached(c), packed.is_unreached(c));
+            }
+            // Walking back from every 7th reached cell (and the farthest) under every rule.
+            let dims = d;
+            for (k, &c) in order.iter().enumerate() {
+                if k % 7 != 0 && k + 1 != order.len() {
+                    continue;
+                }
+                let dc = wide.distance(c).unwrap();
+                for rule in rules {
+                    prop_assert_eq!(
+                        packed.first_step_from(&dims, c, dc, rule),
+                        first_step(&dims, wide.dist(), c, rule)
+                    );
+                    let (mut a, mut b) = (Vec::new(), Vec::new());
+                    prop_assert!(packed.walk_back_from(&dims, c, dc, rule, |x| a.push(x)));
+                    prop_assert!(walk_back(&dims, wide.dist(), c, rule, |x| b.push(x)));
+                    prop_assert_eq!(a, b);
+                }
+                // A wrong distance is refused (a cell is at one distance only).
+                let refused = !packed.walk_back_from(&dims, c, dc + 1, PathRule::Snew, |_| ());
+                prop_assert!(refused);
+            }
+            // The distance to a goal, reached or not.
+            for &goal in free.iter().take(8) {
+                prop_assert_eq!(
+                    packed.run_to(&m, start, blocking, goal),
+                    wide.run_to(&m, start, blocking, goal)
+                );
+                prop_assert_eq!(wide.run_to(&m, start, blocking, goal), plain[goal.index()].map(|x| x as u16));
+            }
+            // The nearest cells of a random acceptance, from one start and from several.
+            let pick = seed | 1;
+            let accept = |c: Cell| m.is_unknown(c) && (c.index() as u64).wrapping_mul(pick) % 5 == 0;
+            let a = packed.run_nearest_multi(&m, multi, blocking, accept);
+            let b = wide.run_nearest_multi(&m, multi, blocking, accept);
+            prop_assert_eq!(&a, &b);
+            prop_assert!(packed.reached(0..packed.reached_len()).eq(wide.reached(0..wide.reached_len())));
+            if let Some((dist, level)) = a {
+                for c in wide.reached(level.clone()) {
+                    prop_assert_eq!(wide.distance(c), Some(dist));
+                    for rule in rules {
+                        prop_assert_eq!(
+                            packed.first_step_from(&dims, c, dist, rule),
+                            first_step(&dims, wide.dist(), c, rule)
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// cu_new, nf, flood_fill and hedac with [`Packed`] searches decide exactly as with `u16`
+    /// searches, step by step, on mazes up to 63x63 (hedac: 15x15) with up to 16 agents.
+    #[test]
+    fn packed_searches_decide_as_u16_searches(
+        size in 5usize..=63,
+        p in prop_oneof![Just(0.15), Just(0.85), 0.0..=1.0f64],
+        agents in 1usize..=16,
+        seed in any::<u64>(),
+        k in 0usize..4,
+    ) {
+        // HEDAC's sweeps of a large map are slow in a test: its searches are the explorer's
+        // own (is anything unknown reachable), on mazes up to 15x15.
+        let size = if k == 3 { size.min(15) } else { size };
+        let (g, starts) = world_in::<LARGE, 16>(size, p, agents, seed);
+        match k {
+            0 => packed_decides_as_u16(CuNew::default, &g, &starts)?,
+            1 => packed_decides_as_u16(|| Nf, &g, &starts)?,
+            2 => packed_decides_as_u16(|| FloodFill, &g, &starts)?,
+            _ => packed_decides_as_u16(|| Hedac::<f32, LARGE>::new(0.1, 20), &g, &starts)?,
         }
     }
 }

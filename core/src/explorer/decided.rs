@@ -5,11 +5,11 @@
 use crate::grid::Cell;
 use crate::methods::Method;
 use crate::patch::Patch;
-use crate::search::Width;
+use crate::search::Layout;
 
 use super::{Explorer, Step};
 
-impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
+impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Layout>
     Explorer<CELLS, AGENTS, M, S>
 {
     /// The next agent's turn was decided elsewhere (by a policy): the agent is now at `to`

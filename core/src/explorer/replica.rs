@@ -7,12 +7,12 @@
 use crate::grid::{Cell, Terrain};
 use crate::methods::Method;
 use crate::patch::Patch;
-use crate::search::Width;
+use crate::search::Layout;
 use crate::sense::{AgentId, World, sense};
 
 use super::{Explorer, NoWorld, Step, Turn};
 
-impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
+impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Layout>
     Explorer<CELLS, AGENTS, M, S>
 {
     /// The initial goal assignment without the initial sensing: what [`begin`](Self::begin)

@@ -10,7 +10,7 @@ use heapless::Vec;
 use crate::grid::Cell;
 use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind, Properties};
-use crate::search::{BfsView, Blocking, INF, PathRule, Width, walk_back};
+use crate::search::{BfsView, Blocking, Layout, PathRule};
 use crate::sense::{AgentId, unex};
 use crate::team::TeamView;
 use crate::util::first_n;
@@ -43,7 +43,7 @@ impl CuNew {
 
     /// `choose(agent, R)`: searches from the agent only as far as the nearest cells of R;
     /// `reserved` are the cells not in R.
-    fn choose<const AGENTS: usize, S: Width>(
+    fn choose<const AGENTS: usize, S: Layout>(
         &self,
         team: &TeamView<AGENTS>,
         agent: AgentId,
@@ -76,7 +76,6 @@ impl CuNew {
             return near.first;
         }
         let dims = team.dims();
-        let dist = bfs.dist();
         let range = team.view_range();
         let nearest = || bfs.reached(near.level.clone()).filter(|&c| in_r(c));
         // The team's coordinates, once: Manhattan distances without a division per agent.
@@ -94,7 +93,7 @@ impl CuNew {
         };
         let jgr = |k: Cell| -> u32 {
             let mut sum = 0;
-            walk_back(&dims, dist, k, PathRule::Snew, |x| {
+            bfs.walk_back_from(&dims, k, near.distance, PathRule::Snew, |x| {
                 sum += unex(map, x, range)
             });
             sum
@@ -124,7 +123,7 @@ impl CuNew {
                 goal = k;
             }
         }
-        debug_assert!(dist.get(goal.index()).is_some_and(|d| d.wide() != INF));
+        debug_assert!(!bfs.is_unreached(goal));
         goal
     }
 }
@@ -170,7 +169,7 @@ const PROPERTIES: Properties = Properties::builtin(MethodKind::CuNew)
     .with_zones(true)
     .with_presumed(true);
 
-impl<const AGENTS: usize, S: Width> Method<AGENTS, S> for CuNew {
+impl<const AGENTS: usize, S: Layout> Method<AGENTS, S> for CuNew {
     fn properties(&self) -> Properties {
         PROPERTIES
     }

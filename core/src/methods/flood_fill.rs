@@ -5,7 +5,7 @@
 
 use crate::methods::nf::nearest;
 use crate::methods::{Method, MethodKind, Properties};
-use crate::search::{BfsView, Blocking, PathRule, Width};
+use crate::search::{BfsView, Blocking, Layout, PathRule};
 use crate::team::TeamView;
 
 /// The flood-fill baseline.
@@ -17,7 +17,7 @@ const PROPERTIES: Properties = Properties::builtin(MethodKind::FloodFill)
     .with_order(true)
     .with_path_rule(PathRule::Nswe);
 
-impl<const AGENTS: usize, S: Width> Method<AGENTS, S> for FloodFill {
+impl<const AGENTS: usize, S: Layout> Method<AGENTS, S> for FloodFill {
     fn properties(&self) -> Properties {
         PROPERTIES
     }

@@ -11,7 +11,7 @@ use fixed::types::I16F16;
 
 use crate::grid::{Cell, Dir};
 use crate::methods::{Method, MethodKind, ParamError, Properties, StopPolicy};
-use crate::search::{BfsView, Width};
+use crate::search::{BfsView, Layout};
 use crate::sense::AgentId;
 use crate::stop::StopReason;
 use crate::team::TeamView;
@@ -284,8 +284,9 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
 )]
 #[expect(
     clippy::indexing_slicing,
-    reason = "every slice is re-sliced to the loop's length m and indexed below m: no index \
-              can fail, and on x86-64 the compiler drops every check and unrolls the \
+    reason = "every slice is re-sliced to the loop's length m (checked, so no panic path on \
+              targets where the compiler cannot prove the lengths equal) and indexed below m: \
+              no index can fail, and on x86-64 the compiler drops every check and unrolls the \
               vectorised loop (a zip of the nine slices vectorised without unrolling: 7% \
               more instructions on 63x63)"
 )]
@@ -335,16 +336,18 @@ fn sweep<T: FieldNum>(
     let mut changed = false;
     // Every slice re-sliced to the loop's length: the compiler drops the checks.
     let m = mid.len();
-    let (w, e, n, s, q, d, o, out) = (
-        &w[..m],
-        &e[..m],
-        &n[..m],
-        &s[..m],
-        &q[..m],
-        &d[..m],
-        &o[..m],
-        &mut out[..m],
-    );
+    let (Some(w), Some(e), Some(n), Some(s), Some(q), Some(d), Some(o), Some(out)) = (
+        w.get(..m),
+        e.get(..m),
+        n.get(..m),
+        s.get(..m),
+        q.get(..m),
+        d.get(..m),
+        o.get(..m),
+        out.get_mut(..m),
+    ) else {
+        return false;
+    };
     for k in 0..m {
         // Branch-free: every cell's arithmetic, the blocked ones' dropped.
         let u = w[k].add(e[k]).add(n[k]).add(s[k]).add(q[k]).div(d[k]);
@@ -367,7 +370,7 @@ const PROPERTIES: Properties = Properties::builtin(MethodKind::Hedac)
     .with_goals(false)
     .with_stop_policy(StopPolicy::new(STALL_ROUNDS, StopReason::Stalled, true));
 
-impl<T: FieldNum, const CELLS: usize, const AGENTS: usize, S: Width> Method<AGENTS, S>
+impl<T: FieldNum, const CELLS: usize, const AGENTS: usize, S: Layout> Method<AGENTS, S>
     for Hedac<T, CELLS>
 {
     fn properties(&self) -> Properties {

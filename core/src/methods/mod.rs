@@ -20,7 +20,7 @@ use crate::stop::StopReason;
 
 pub use crate::error::ParamError;
 use crate::grid::Cell;
-use crate::search::{BfsView, Blocking, PathRule, Width, first_step};
+use crate::search::{BfsView, Blocking, Layout, PathRule, Width};
 use crate::sense::AgentId;
 use crate::team::TeamView;
 
@@ -161,7 +161,7 @@ impl Properties {
 
 /// An exploration method: goal assignment and the choice of each agent's next cell, for teams
 /// of up to `AGENTS` agents, searching with distances of width `S`.
-pub trait Method<const AGENTS: usize, S: Width = u16> {
+pub trait Method<const AGENTS: usize, S: Layout = u16> {
     /// What the method is and how it plans ([`Properties`]).
     fn properties(&self) -> Properties;
 
@@ -219,10 +219,10 @@ impl StopPolicy {
 
 /// The first step on the `rule` path from `agent` to its goal, on the planning grid where
 /// other agents block (docs/model.md §3).
-pub fn goal_step<const AGENTS: usize, W: Width>(
+pub fn goal_step<const AGENTS: usize, L: Layout>(
     team: &TeamView<AGENTS>,
     agent: AgentId,
-    bfs: &mut BfsView<'_, W>,
+    bfs: &mut BfsView<'_, L>,
     rule: PathRule,
 ) -> Option<Cell> {
     let start = team.position(agent);
@@ -230,8 +230,8 @@ pub fn goal_step<const AGENTS: usize, W: Width>(
     if goal == start {
         return None;
     }
-    bfs.run(team.map(), start, Blocking::Agents, Some(goal));
-    first_step(&team.dims(), bfs.dist(), goal, rule)
+    let d = bfs.run_to(team.map(), start, Blocking::Agents, goal)?;
+    bfs.first_step_from(&team.dims(), goal, d, rule)
 }
 
 /// The methods by name.

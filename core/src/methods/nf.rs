@@ -8,7 +8,7 @@ use core::ops::Range;
 use crate::grid::Cell;
 use crate::map::KnownMapView;
 use crate::methods::{Method, MethodKind, Properties};
-use crate::search::{BfsView, Blocking, PathRule, Width};
+use crate::search::{BfsView, Blocking, Layout, PathRule};
 use crate::team::TeamView;
 
 /// Nearest frontier.
@@ -22,6 +22,8 @@ pub(crate) struct Nearest {
     pub first: Cell,
     /// How many there are.
     pub count: usize,
+    /// Their distance.
+    pub distance: u16,
     /// Where the cells at their distance are in the search's [`Bfs::reached`] order.
     pub level: Range<usize>,
 }
@@ -30,14 +32,14 @@ pub(crate) struct Nearest {
 /// distance of a cell that `accept` takes; `bfs` then holds the distances up to it. The same
 /// cells, first and count as scanning every cell of the map in row-major order after a full
 /// search, since every cell at that distance has been reached.
-pub(crate) fn nearest<S: Width>(
+pub(crate) fn nearest<S: Layout>(
     map: &KnownMapView,
     bfs: &mut BfsView<'_, S>,
     at: Cell,
     blocking: Blocking,
     accept: impl Fn(Cell) -> bool,
 ) -> Option<Nearest> {
-    let (_, level) = bfs.run_nearest(map, at, blocking, &accept)?;
+    let (distance, level) = bfs.run_nearest(map, at, blocking, &accept)?;
     let mut first: Option<Cell> = None;
     let mut count = 0;
     for c in bfs.reached(level.clone()).filter(|&c| accept(c)) {
@@ -49,6 +51,7 @@ pub(crate) fn nearest<S: Width>(
     first.map(|first| Nearest {
         first,
         count,
+        distance,
         level,
     })
 }
@@ -59,7 +62,7 @@ const PROPERTIES: Properties = Properties::builtin(MethodKind::Nf)
     .with_path_rule(PathRule::Lex)
     .with_zones(true);
 
-impl<const AGENTS: usize, S: Width> Method<AGENTS, S> for Nf {
+impl<const AGENTS: usize, S: Layout> Method<AGENTS, S> for Nf {
     fn properties(&self) -> Properties {
         PROPERTIES
     }
