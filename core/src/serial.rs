@@ -28,8 +28,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use postcard::ser_flavors::Flavor;
 use postcard::ser_flavors::crc::CrcModifier;
-use postcard::ser_flavors::{Cobs, Slice};
 
 use crate::grid::Dims;
 use crate::map::{Knowledge, KnownMapView};
@@ -241,12 +241,118 @@ pub enum SerialError {
 }
 
 /// Encodes `msg` into `out` (body, CRC-16, COBS, delimiter) and returns its length. The
-/// encoding streams through postcard's CRC and COBS flavors: no buffer besides `out`.
+/// encoding streams through postcard's CRC flavor into [`CobsSlice`]: no buffer besides
+/// `out`.
 pub fn encode<T: Serialize>(msg: &T, out: &mut [u8]) -> Result<usize, SerialError> {
-    let cobs = Cobs::try_new(Slice::new(out)).map_err(|_| SerialError::TooLong)?;
+    let cobs = CobsSlice::new(out).ok_or(SerialError::TooLong)?;
     postcard::serialize_with_flavor(msg, CrcModifier::new(cobs, CRC16.digest()))
-        .map(|s: &mut [u8]| s.len())
         .map_err(|_| SerialError::TooLong)
+}
+
+/// A postcard flavor that COBS-encodes into a slice as it goes, byte for byte as postcard's
+/// `Cobs<Slice>` (the `cobs` crate's encoder), but every write checked: a full slice is
+/// [`postcard::Error::SerializeBufferFull`], never a panic.
+#[derive(Debug)]
+struct CobsSlice<'a> {
+    out: &'a mut [u8],
+    /// Bytes written.
+    len: usize,
+    /// Where the current block's code byte goes.
+    code_at: usize,
+    /// The current block's code: 1 + its bytes so far.
+    code: u8,
+}
+
+impl<'a> CobsSlice<'a> {
+    /// The encoder, with the first block's code byte reserved (`None`: `out` is empty).
+    fn new(out: &'a mut [u8]) -> Option<Self> {
+        *out.first_mut()? = 0;
+        Some(CobsSlice {
+            out,
+            len: 1,
+            code_at: 0,
+            code: 1,
+        })
+    }
+
+    fn put(&mut self, b: u8) -> postcard::Result<()> {
+        let slot = self
+            .out
+            .get_mut(self.len)
+            .ok_or(postcard::Error::SerializeBufferFull)?;
+        *slot = b;
+        self.len += 1;
+        Ok(())
+    }
+
+    /// Writes the current block's code and starts the next block at the end.
+    fn close_block(&mut self) -> postcard::Result<()> {
+        let slot = self
+            .out
+            .get_mut(self.code_at)
+            .ok_or(postcard::Error::SerializeBufferFull)?;
+        *slot = self.code;
+        self.code_at = self.len;
+        self.code = 1;
+        Ok(())
+    }
+}
+
+impl Flavor for CobsSlice<'_> {
+    type Output = usize;
+
+    fn try_push(&mut self, data: u8) -> postcard::Result<()> {
+        if data == 0 {
+            self.close_block()?;
+            return self.put(0);
+        }
+        self.code += 1;
+        self.put(data)?;
+        if self.code == 0xFF {
+            self.close_block()?;
+            self.put(0)?;
+        }
+        Ok(())
+    }
+
+    fn finalize(mut self) -> postcard::Result<usize> {
+        let slot = self
+            .out
+            .get_mut(self.code_at)
+            .ok_or(postcard::Error::SerializeBufferFull)?;
+        *slot = self.code;
+        self.put(0)?;
+        Ok(self.len)
+    }
+}
+
+/// Decodes the COBS frame at the start of `buf` in place (up to its first zero byte, or all
+/// of it), as the `cobs` crate's `decode_in_place` does, every index checked; the decoded
+/// length (`None`: not COBS).
+fn cobs_decode_in_place(buf: &mut [u8]) -> Option<usize> {
+    if buf.is_empty() {
+        return None;
+    }
+    let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
+    let (mut src, mut dst) = (0, 0);
+    while src < end {
+        let code = *buf.get(src)?;
+        if src + usize::from(code) > end && code != 1 {
+            return None;
+        }
+        src += 1;
+        for _ in 1..code {
+            let b = *buf.get(src)?;
+            *buf.get_mut(dst)? = b;
+            src += 1;
+            dst += 1;
+        }
+        if code != 0xFF && src < end {
+            *buf.get_mut(dst)? = 0;
+            dst += 1;
+        }
+    }
+    Some(dst)
 }
 
 /// Reassembles messages from a byte stream: bytes are pushed one at a time, and each zero
@@ -346,9 +452,9 @@ impl<const N: usize> Decoder<N> {
     /// COBS-decodes the `len` bytes in place and checks the CRC; the body's length.
     fn unpack(&mut self, len: usize) -> Result<usize, SerialError> {
         let frame = self.buf.get_mut(..len).ok_or(SerialError::Framing)?;
-        let n = cobs::decode_in_place(frame).map_err(|_| SerialError::Framing)?;
+        let n = cobs_decode_in_place(frame).ok_or(SerialError::Framing)?;
         let body = n.checked_sub(2).ok_or(SerialError::Framing)?;
-        let (data, crc) = frame.split_at(body);
+        let (data, crc) = frame.split_at_checked(body).ok_or(SerialError::Framing)?;
         let got = crc
             .first_chunk::<2>()
             .map(|&c| u16::from_le_bytes(c))
@@ -478,6 +584,69 @@ mod tests {
             }
         }
         assert_eq!(results, [Some(SerialError::TooLong)]);
+    }
+
+    /// The checked COBS encoder and decoder give the bytes of postcard's `Cobs<Slice>` flavor
+    /// and of the `cobs` crate's decoder, on bodies with zeros, runs of 254 and 255 non-zero
+    /// bytes and more, and refuse a buffer one byte short.
+    #[test]
+    fn checked_cobs_equals_the_crates() {
+        use postcard::ser_flavors::{Cobs, Slice};
+        let mut seed = 0x2545_f491_u32;
+        let mut byte = |zeros: u32| {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            if seed % 100 < zeros {
+                0
+            } else {
+                (seed >> 8) as u8 | 1
+            }
+        };
+        for (len, zeros) in [
+            (0, 0),
+            (1, 0),
+            (1, 100),
+            (252, 0),
+            (253, 0),
+            (254, 0),
+            (255, 0),
+            (290, 0),
+            (290, 10),
+            (290, 50),
+            (200, 100),
+        ] {
+            let body: heapless::Vec<u8, 300> = (0..len).map(|_| byte(zeros)).collect();
+            let msg = FromRobot::Send(&body);
+            let (mut ours, mut theirs) = ([0u8; MAX_ENCODED], [0u8; MAX_ENCODED]);
+            let n = encode(&msg, &mut ours).unwrap();
+            let cobs = Cobs::try_new(Slice::new(&mut theirs)).unwrap();
+            let want =
+                postcard::serialize_with_flavor(&msg, CrcModifier::new(cobs, CRC16.digest()))
+                    .map(|s: &mut [u8]| s.len())
+                    .unwrap();
+            assert_eq!(
+                ours[..n],
+                theirs[..want],
+                "body of {len} bytes, {zeros}% zeros"
+            );
+            assert_eq!(encode(&msg, &mut ours[..n - 1]), Err(SerialError::TooLong));
+            let (mut a, mut b) = (ours, ours);
+            let got = cobs_decode_in_place(&mut a[..n - 1]);
+            let want = cobs::decode_in_place(&mut b[..n - 1]).ok();
+            assert_eq!((got, a), (want, b));
+        }
+        // Frames that are not COBS: both refuse them alike.
+        for bad in [&[5u8, 1, 2][..], &[], &[0], &[3, 1, 0, 1], &[0xFF, 1]] {
+            let (mut a, mut b) = ([0u8; 8], [0u8; 8]);
+            a[..bad.len()].copy_from_slice(bad);
+            b[..bad.len()].copy_from_slice(bad);
+            assert_eq!(
+                cobs_decode_in_place(&mut a[..bad.len()]),
+                cobs::decode_in_place(&mut b[..bad.len()]).ok(),
+                "{bad:?}"
+            );
+        }
     }
 
     #[test]

@@ -11,6 +11,7 @@
 
 use crate::grid::Dims;
 use crate::map::KnownMapView;
+use crate::util::move_within;
 
 use super::delta::{self, DirtySet};
 use super::digest::{self, ENTRY_LEN};
@@ -110,7 +111,9 @@ impl Encoder {
         n: usize,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
-        let piece = self.mtu() - OVERHEAD;
+        let Some(piece) = self.mtu().checked_sub(OVERHEAD).filter(|&p| p > 0) else {
+            return Err(EncodeError::Invalid);
+        };
         let count = n.div_ceil(piece).max(1);
         if count > MAX_FRAGMENTS || n == 0 {
             return Err(EncodeError::TooLarge);
@@ -126,12 +129,16 @@ impl Encoder {
         // frame k (at k * (piece + OVERHEAD), its header and CRC around its chunk) ends
         // before the body's chunk k + 1 begins.
         let start = out.len() - n;
-        out.copy_within(at..at + n, start);
+        if !move_within(out, at..at + n, start) {
+            return Err(EncodeError::Invalid);
+        }
         let mut w = 0;
         for k in 0..count {
             let from = start + k * piece;
             let len = piece.min(n - k * piece);
-            out.copy_within(from..from + len, w + HEADER_LEN);
+            if !move_within(out, from..from + len, w + HEADER_LEN) {
+                return Err(EncodeError::Invalid);
+            }
             let h = Header {
                 sender: self.me,
                 round,

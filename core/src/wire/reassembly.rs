@@ -388,8 +388,10 @@ fn store(s: &mut Slot, index: u8, payload: &[u8]) -> Result<Option<usize>, Decod
         return Ok(None);
     }
     let body = rest * usize::from(s.piece) + usize::from(s.last);
-    s.buf
-        .copy_within(MAX_BODY - usize::from(s.last).., body - usize::from(s.last));
+    let last = usize::from(s.last);
+    if !crate::util::move_within(&mut s.buf, MAX_BODY - last..MAX_BODY, body - last) {
+        return Err(DecodeError::Malformed);
+    }
     Ok(Some(body))
 }
 
