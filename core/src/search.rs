@@ -209,7 +209,10 @@ impl Layout for Packed {
     /// its length.
     type Entry = ();
     const MAX_CELLS: usize = 1 << 14;
-    const EMPTY: u16 = Packed::NOT_REACHED;
+    /// Not reached, and all ones: a byte pattern, so a new scratch is one `memset` (with
+    /// `NOT_REACHED` alone, 0xC000, the compiler built a fresh scratch on the stack and
+    /// copied it, 8 KiB more stack on the 64x64 firmware).
+    const EMPTY: u16 = u16::MAX;
     #[inline(always)]
     fn is_at(slots: &[u16], i: usize, d: u16) -> bool {
         d != INF

@@ -9,8 +9,9 @@
 //! - that no allocator is linked, and how many panic call sites are.
 //!
 //! A figure above its budget, or above the hard targets (cu_new 15x15 x 10 agents: 4 KiB of
-//! RAM; 64x64 x 16 agents: 32 KiB; the `robot` binary: a planner of at most 2 KiB, 4 KiB of
-//! RAM in all; no panic call site in cu_new, nf and cu_new_64), fails. `--save` rewrites the budget from the figures.
+//! RAM; 64x64 x 16 agents: 32 KiB, its planner 16 KiB; the `robot` binary: a planner of at
+//! most 2 KiB, 4 KiB of RAM in all; no panic call site in cu_new, nf, cu_new_64, hedac and
+//! robot), fails. `--save` rewrites the budget from the figures; it never raises a target.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -24,21 +25,25 @@ const BUDGET: &str = "firmware-example/mem-budget.txt";
 
 /// The hard targets: static RAM plus measured stack, the planner's part of it (its `size_of`
 /// plus the deepest stack of its calls) and the robot planner's `size_of`, bytes.
-const TARGETS: [(&str, u64); 5] = [
+const TARGETS: [(&str, u64); 6] = [
     ("cu_new.ram_total", 4096),
     ("cu_new.planner_ram", 2048),
     ("cu_new_64.ram_total", 32 * 1024),
+    // Issue 27: 64x64 with 16 agents, the planner in 16 KiB (its searches Packed).
+    ("cu_new_64.planner_ram", 16 * 1024),
     ("robot.planner", 2048),
     ("robot.ram_total", 4096),
 ];
 
-/// Binaries that must link no panic call site at all (a hard limit of 0, issue 10): the
-/// 15x15 and 64x64 cu_new and nf planners, whose every path answers with a value.
-const PANIC_FREE: [&str; 3] = ["cu_new", "nf", "cu_new_64"];
+/// Binaries that must link no panic call site at all (a hard limit of 0, issues 10, 25 and
+/// 27): the 15x15 and 64x64 cu_new and nf planners, HEDAC's and the `robot` firmware (its
+/// planner, link and serial port), whose every path answers with a value.
+const PANIC_FREE: [&str; 5] = ["cu_new", "nf", "cu_new_64", "hedac", "robot"];
 
-/// A binary known to link panic call sites (HEDAC's float field): the count must find some
-/// there, or the count itself is broken and a 0 elsewhere proves nothing.
-const PANICKING: &str = "hedac";
+/// A binary that links a panic call site on purpose (firmware-example/src/bin/panic_canary.rs):
+/// the count must find some there, or the count itself is broken and a 0 elsewhere proves
+/// nothing.
+const PANICKING: &str = "panic_canary";
 
 fn llvm_objdump() -> Result<PathBuf, String> {
     ensure_component("llvm-tools")?;
@@ -198,6 +203,7 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
     }
     let mut figures: BTreeMap<String, u64> = BTreeMap::new();
     let mut size_lines = Vec::new();
+    let mut canary_sites: Option<usize> = None;
     println!(
         "\n| binary | flash (text + rodata + data) | static RAM (data + bss) | stack high-water | RAM total | planner (size_of) | planner's calls (stack) | planner part | panic sites | allocator |"
     );
@@ -300,6 +306,17 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
             figures.insert(format!("{bin}.panic_sites"), p as u64);
         }
     }
+    // The canary is only counted (it runs nothing): its count must not be 0.
+    let canary = dir.join(PANICKING);
+    if let Ok(o) = objdump.as_ref() {
+        match panic_sites(o, &canary) {
+            Ok(p) => {
+                println!("| {PANICKING} (links a panic site on purpose) | | | | | | | | {p} | |");
+                canary_sites = Some(p);
+            }
+            Err(e) => failures.push(format!("{PANICKING}: panic sites: {e}")),
+        }
+    }
     match measure_robot(&dir, objdump.as_ref().ok()) {
         Ok(fig) => {
             let g = |k: &str| fig.get(k).copied().unwrap_or(0);
@@ -360,12 +377,12 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
             None => failures.push(format!("{k} was not measured")),
         }
     }
-    match figures.get(&format!("{PANICKING}.panic_sites")) {
-        Some(&v) if v > 0 => {}
+    match canary_sites {
+        Some(v) if v > 0 => {}
         Some(_) => failures.push(format!(
-            "{PANICKING}.panic_sites = 0, though {PANICKING} is known to panic: the count is broken"
+            "{PANICKING} links 0 panic sites, though it panics on purpose: the count is broken"
         )),
-        None => failures.push(format!("{PANICKING}.panic_sites was not measured")),
+        None => failures.push(format!("{PANICKING}'s panic sites were not counted")),
     }
     for bin in PANIC_FREE {
         let k = format!("{bin}.panic_sites");
@@ -390,8 +407,8 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
              # Checked with a little slack for flash (0.5%, at least 128 B), stack and RAM (64 B)\n\
              # and panic sites (2): code placement varies slightly with the checkout's path.\n\
              # Hard targets (never raised by --save): cu_new.ram_total <= 4096, cu_new.planner_ram <= 2048,\n\
-             # cu_new_64.ram_total <= 32768, robot.planner <= 2048, robot.ram_total <= 4096;\n\
-             # cu_new, nf and cu_new_64 link no panic site.\n\
+             # cu_new_64.ram_total <= 32768, cu_new_64.planner_ram <= 16384, robot.planner <= 2048,\n\
+             # robot.ram_total <= 4096; cu_new, nf, cu_new_64, hedac and robot link no panic site.\n\
              # planner_ram is the planner's part of RAM: its size_of plus the deepest stack of its calls.\n\
              # robot.stack is the deepest stack of any robot in six hardware-in-the-loop runs\n\
              # (2, 6 and 10 robots at p 0.15 and 0.85).\n",
