@@ -40,10 +40,10 @@ const TARGETS: [(&str, u64); 6] = [
 /// planner, link and serial port), whose every path answers with a value.
 const PANIC_FREE: [&str; 5] = ["cu_new", "nf", "cu_new_64", "hedac", "robot"];
 
-/// A binary that links a panic call site on purpose (firmware-example/src/bin/panic_canary.rs):
+/// A binary that links a panic call site on purpose (firmware-example/src/bin/canary.rs):
 /// the count must find some there, or the count itself is broken and a 0 elsewhere proves
 /// nothing.
-const PANICKING: &str = "panic_canary";
+const PANICKING: &str = "canary";
 
 fn llvm_objdump() -> Result<PathBuf, String> {
     ensure_component("llvm-tools")?;

@@ -19,6 +19,6 @@ fn main() -> ! {
 /// On the host this binary only says where it runs.
 #[cfg(not(target_os = "none"))]
 fn main() {
-    eprintln!("panic_canary is Cortex-M firmware for `cargo xtask mem`'s panic-site count");
+    eprintln!("canary is Cortex-M firmware for `cargo xtask mem`'s panic-site count");
     std::process::exit(2);
 }
