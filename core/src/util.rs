@@ -91,7 +91,7 @@ mod tests {
             for end in 0..=13usize {
                 for dest in 0..=13usize {
                     let mut ours = base;
-                    let moved = super::move_within(&mut ours, start..end, dest);
+                    let moved = move_within(&mut ours, start..end, dest);
                     let fits = start <= end && end <= 12 && dest + (end - start) <= 12;
                     assert_eq!(moved, fits, "{start}..{end} to {dest}");
                     let mut theirs = base;
