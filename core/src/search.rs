@@ -184,9 +184,9 @@ impl Width for u8 {
 }
 
 /// The layout of one `u16` per cell: the queue's entry at that position in the low 14 bits,
-/// the cell's own distance modulo 3 in the high 2 ([`NOT_REACHED`](Packed::NOT_REACHED):
-/// not reached). Maps of up to 16,384 cells (128x128); the searches decide as a [`Width`]'s,
-/// but give no absolute distance of a cell (see [the module](self)).
+/// the cell's own distance modulo 3 in the high 2 (both bits set: not reached). Maps of up to
+/// 16,384 cells (128x128); the searches decide as a [`Width`]'s, but give no absolute
+/// distance of a cell (see [the module](self)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Packed;
 

@@ -241,8 +241,8 @@ pub enum SerialError {
 }
 
 /// Encodes `msg` into `out` (body, CRC-16, COBS, delimiter) and returns its length. The
-/// encoding streams through postcard's CRC flavor into [`CobsSlice`]: no buffer besides
-/// `out`.
+/// encoding streams through postcard's CRC flavor into a checked COBS flavor of its own: no
+/// buffer besides `out`.
 pub fn encode<T: Serialize>(msg: &T, out: &mut [u8]) -> Result<usize, SerialError> {
     let cobs = CobsSlice::new(out).ok_or(SerialError::TooLong)?;
     postcard::serialize_with_flavor(msg, CrcModifier::new(cobs, CRC16.digest()))
