@@ -92,7 +92,15 @@ fn one_by_one(
             continue;
         }
         let at = team.pos.get(m).copied().unwrap_or(0);
-        s.search.bfs(dims, at, plan_pass(g));
+        if rule.kind == MethodKind::CuJgr {
+            s.search.bfs(dims, at, plan_pass(g));
+        } else {
+            // nf and cu_mnm read only the nearest candidates.
+            let r = team.region(m);
+            s.search.bfs_until(dims, at, plan_pass(g), |x| {
+                x != at && r.get(x) == Some(&true) && g.get(x) == Some(&UNKNOWN)
+            });
+        }
         let cands: Vec<(usize, u32)> = region_unknown(team, g, m)
             .into_iter()
             .map(|x| (x, s.search.at(x)))
@@ -190,7 +198,16 @@ fn cu_new(team: &mut Team, group: &[usize], g: &[u8], lambda: f64, initial: bool
             set_goal(team, m, at);
             continue;
         }
-        s.search.bfs(dims, at, plan_pass(g));
+        // Only the nearest candidates matter.
+        {
+            let (r, u) = (team.region(m), &in_u);
+            s.search.bfs_until(dims, at, plan_pass(g), |x| {
+                x != at
+                    && r.get(x) == Some(&true)
+                    && g.get(x) == Some(&UNKNOWN)
+                    && u.get(x) == Some(&true)
+            });
+        }
         let dmin = cand.iter().map(|&x| s.search.at(x)).min().unwrap_or(INF);
         let choice = if dmin == INF {
             at
@@ -253,6 +270,10 @@ fn cu_new(team: &mut Team, group: &[usize], g: &[u8], lambda: f64, initial: bool
         if exclusive {
             for c in &mut cands {
                 c.retain(|&x| x != choice);
+            }
+            // Kept in step with the candidate lists (the searches' targets).
+            if let Some(b) = in_u.get_mut(choice) {
+                *b = false;
             }
         }
     }

@@ -78,6 +78,27 @@ impl Dims {
 /// Senses from `at` on `map` (docs/model.md §2: own cell, eight rays of `range` steps, a
 /// wall ends a ray), then turns every `Agent` mark of the map into `Free`.
 pub(crate) fn sense(map: &mut [u8], truth: &[bool], dims: Dims, at: usize, range: u8) {
+    sensed_cells(truth, dims, at, range, |c, t| {
+        if let Some(m) = map.get_mut(c) {
+            *m = t;
+        }
+    });
+    for m in map.iter_mut() {
+        if *m == AGENT {
+            *m = FREE;
+        }
+    }
+}
+
+/// The cells a robot at `at` senses (its own, then the eight rays of `range` steps, a wall
+/// ending a ray), each with its true value (`Free` or `Wall`).
+pub(crate) fn sensed_cells(
+    truth: &[bool],
+    dims: Dims,
+    at: usize,
+    range: u8,
+    mut f: impl FnMut(usize, u8),
+) {
     let truth_of = |i: usize| {
         if truth.get(i).copied().unwrap_or(false) {
             FREE
@@ -85,26 +106,17 @@ pub(crate) fn sense(map: &mut [u8], truth: &[bool], dims: Dims, at: usize, range
             WALL
         }
     };
-    if let Some(m) = map.get_mut(at) {
-        *m = FREE;
-    }
+    f(at, FREE);
     for d in RAYS {
         for k in 1..=isize::from(range) {
             let Some(c) = dims.offset(at, d, k) else {
                 break;
             };
             let t = truth_of(c);
-            if let Some(m) = map.get_mut(c) {
-                *m = t;
-            }
+            f(c, t);
             if t == WALL {
                 break;
             }
-        }
-    }
-    for m in map.iter_mut() {
-        if *m == AGENT {
-            *m = FREE;
         }
     }
 }
@@ -133,34 +145,69 @@ pub(crate) fn unex(map: &[u8], dims: Dims, x: usize, range: u8) -> u32 {
 pub(crate) struct Search {
     pub(crate) dist: Vec<u32>,
     queue: Vec<usize>,
+    path: Vec<usize>,
+    cands: Vec<usize>,
 }
 
 impl Search {
     /// Breadth-first distances from `from` over the cells for which `pass` holds (the start
     /// whatever it holds), 4-connected.
     pub(crate) fn bfs(&mut self, dims: Dims, from: usize, pass: impl Fn(usize) -> bool) {
+        self.bfs_until(dims, from, pass, |_| false);
+    }
+
+    /// As [`bfs`](Self::bfs), but stops as soon as every cell up to the distance of the
+    /// nearest cell for which `target` holds has its distance (cells farther away may be
+    /// unreached or reached); returns that distance ([`INF`] if no target was reached, the
+    /// search then complete). Distances up to it, and so every shortest path to a target at
+    /// that distance, are those of the complete search.
+    pub(crate) fn bfs_until(
+        &mut self,
+        dims: Dims,
+        from: usize,
+        pass: impl Fn(usize) -> bool,
+        target: impl Fn(usize) -> bool,
+    ) -> u32 {
+        let (rows, cols) = (dims.rows, dims.cols);
         self.dist.clear();
         self.dist.resize(dims.len(), INF);
         self.queue.clear();
+        let mut found = INF;
         if let Some(d) = self.dist.get_mut(from) {
             *d = 0;
             self.queue.push(from);
+            if target(from) {
+                found = 0;
+            }
         }
         let mut head = 0;
         while let Some(&c) = self.queue.get(head) {
-            head += 1;
             let dc = self.dist.get(c).copied().unwrap_or(INF);
-            for d in SNEW {
-                if let Some(nb) = dims.offset(c, d, 1) {
-                    if self.dist.get(nb) == Some(&INF) && pass(nb) {
-                        if let Some(x) = self.dist.get_mut(nb) {
-                            *x = dc + 1;
-                        }
+            if dc >= found {
+                break;
+            }
+            head += 1;
+            let (r, col) = (c / cols, c % cols);
+            // SNEW order.
+            let nbs = [
+                (r + 1 < rows).then(|| c + cols),
+                (r > 0).then(|| c.wrapping_sub(cols)),
+                (col + 1 < cols).then(|| c + 1),
+                (col > 0).then(|| c.wrapping_sub(1)),
+            ];
+            for nb in nbs.into_iter().flatten() {
+                if let Some(x) = self.dist.get_mut(nb) {
+                    if *x == INF && pass(nb) {
+                        *x = dc + 1;
                         self.queue.push(nb);
+                        if found == INF && target(nb) {
+                            found = dc + 1;
+                        }
                     }
                 }
             }
         }
+        found
     }
 
     /// Distance of `c` from the last search's start.
@@ -170,18 +217,18 @@ impl Search {
 
     /// The path from the last search's start to `goal`, walking back from the goal to the
     /// first neighbour in `order` one step closer; empty if `goal` was not reached.
-    pub(crate) fn path(&self, dims: Dims, goal: usize, order: &[(isize, isize)]) -> Vec<usize> {
+    pub(crate) fn path(&mut self, dims: Dims, goal: usize, order: &[(isize, isize)]) -> &[usize] {
         self.walk_back(dims, goal, |cands: &[usize]| cands.first().copied(), order)
     }
 
     /// As [`path`](Self::path), each step back chosen uniformly among the neighbours one step
     /// closer (the published A*'s hash-order ties, docs/model.md §5 cu_mnm).
     pub(crate) fn random_path(
-        &self,
+        &mut self,
         dims: Dims,
         goal: usize,
         rng: &mut Xoshiro256PlusPlus,
-    ) -> Vec<usize> {
+    ) -> &[usize] {
         self.walk_back(
             dims,
             goal,
@@ -194,36 +241,38 @@ impl Search {
     }
 
     fn walk_back(
-        &self,
+        &mut self,
         dims: Dims,
         goal: usize,
         mut pick: impl FnMut(&[usize]) -> Option<usize>,
         order: &[(isize, isize)],
-    ) -> Vec<usize> {
+    ) -> &[usize] {
+        self.path.clear();
         let mut d = self.at(goal);
         if d == INF {
-            return Vec::new();
+            return &self.path;
         }
-        let mut path = vec![goal];
+        self.path.push(goal);
         let mut c = goal;
-        let mut cands = Vec::with_capacity(4);
         while d > 0 {
-            cands.clear();
-            cands.extend(
-                order
-                    .iter()
-                    .filter_map(|&o| dims.offset(c, o, 1))
-                    .filter(|&nb| self.at(nb) == d - 1),
-            );
-            let Some(next) = pick(&cands) else {
-                return Vec::new();
+            self.cands.clear();
+            for &o in order {
+                if let Some(nb) = dims.offset(c, o, 1) {
+                    if self.dist.get(nb) == Some(&(d - 1)) {
+                        self.cands.push(nb);
+                    }
+                }
+            }
+            let Some(next) = pick(&self.cands) else {
+                self.path.clear();
+                return &self.path;
             };
-            path.push(next);
+            self.path.push(next);
             c = next;
             d -= 1;
         }
-        path.reverse();
-        path
+        self.path.reverse();
+        &self.path
     }
 }
 
@@ -279,11 +328,52 @@ mod tests {
         // From (3,1) to (1,3): walking back from the goal, S (2,3) and W (1,2) are both one
         // step closer; SNEW takes S, LEX the smaller (row, column), W.
         s.bfs(dims, 16, |_| true);
-        assert_eq!(s.path(dims, 8, &SNEW), vec![16, 17, 18, 13, 8]);
-        assert_eq!(s.path(dims, 8, &LEX), vec![16, 11, 6, 7, 8]);
-        assert_eq!(s.path(dims, 16, &SNEW), vec![16]);
+        assert_eq!(s.path(dims, 8, &SNEW), [16, 17, 18, 13, 8]);
+        assert_eq!(s.path(dims, 8, &LEX), [16, 11, 6, 7, 8]);
+        assert_eq!(s.path(dims, 16, &SNEW), [16]);
         // A blocked goal: no path.
         s.bfs(dims, 16, |c| c != 8);
         assert!(s.path(dims, 8, &SNEW).is_empty());
+    }
+
+    #[test]
+    fn a_search_stopped_at_the_nearest_target_agrees_with_the_complete_one() {
+        let dims = Dims { rows: 9, cols: 11 };
+        let (mut full, mut early) = (Search::default(), Search::default());
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut stopped_early = 0;
+        for _ in 0..200 {
+            let open: Vec<bool> = (0..dims.len()).map(|_| next() % 4 != 0).collect();
+            let targets: Vec<bool> = (0..dims.len()).map(|_| next() % 13 == 0).collect();
+            let from = (next() % dims.len() as u64) as usize;
+            let pass = |c: usize| open[c];
+            full.bfs(dims, from, pass);
+            let d = early.bfs_until(dims, from, pass, |c| targets[c]);
+            let nearest = (0..dims.len())
+                .filter(|&c| targets[c])
+                .map(|c| full.at(c))
+                .min()
+                .unwrap_or(INF);
+            assert_eq!(d, nearest);
+            for c in 0..dims.len() {
+                if full.at(c) <= d {
+                    assert_eq!(early.at(c), full.at(c), "cell {c}");
+                } else {
+                    assert!(early.at(c) == INF || early.at(c) == full.at(c));
+                }
+            }
+            if early.dist.iter().filter(|&&v| v != INF).count()
+                < full.dist.iter().filter(|&&v| v != INF).count()
+            {
+                stopped_early += 1;
+            }
+        }
+        assert!(stopped_early > 50, "{stopped_early}");
     }
 }

@@ -5,7 +5,9 @@
 use super::grid::{AGENT, Dims, FREE, INF, SNEW, Search, UNKNOWN, WALL};
 use super::team::Team;
 
-/// The field of docs/model.md §6 on `a` (alpha, `iterations` Jacobi sweeps from 0), f64.
+/// The field of docs/model.md §6 on `a` (alpha, `iterations` Jacobi sweeps from 0), f64, as
+/// written: every cell, every neighbour. The reference [`Field::compute`] is checked against.
+#[cfg(test)]
 pub(crate) fn field(a: &[u8], dims: Dims, alpha: f64, iterations: u32, u: &mut Vec<f64>) {
     let len = dims.len();
     let known = a.iter().filter(|&&v| v != UNKNOWN).count() as f64;
@@ -55,6 +57,120 @@ pub(crate) fn field(a: &[u8], dims: Dims, alpha: f64, iterations: u32, u: &mut V
     }
 }
 
+/// The field of docs/model.md §6, computed as [`field`] does to the last bit, with its buffers
+/// kept between calls. Every value is finite and at least 0, so a closed neighbour's term
+/// `0 x u` adds `+0` and changes no sum: a sweep adds the open neighbours only, in SNEW order,
+/// over the open cells only (only they feed other cells); the closed cells' values, which
+/// the step still reads, come from the last sweep, done over every cell.
+#[derive(Debug, Default)]
+pub(crate) struct Field {
+    /// The field, one value per cell.
+    pub(crate) u: Vec<f64>,
+    /// The open cells.
+    cells: Vec<usize>,
+    /// Each cell's place in `cells` (`usize::MAX`: closed).
+    place: Vec<usize>,
+    /// Per open cell: its source, its denominator and its open neighbours' places in SNEW
+    /// order, padded with the place of a value that stays `+0`.
+    src: Vec<f64>,
+    den: Vec<f64>,
+    nbrs: Vec<[u32; 4]>,
+    cur: Vec<f64>,
+    next: Vec<f64>,
+}
+
+impl Field {
+    pub(crate) fn compute(&mut self, a: &[u8], dims: Dims, alpha: f64, iterations: u32) {
+        let len = dims.len();
+        let (rows, cols) = (dims.rows, dims.cols);
+        let known = a.iter().filter(|&&v| v != UNKNOWN).count() as f64;
+        let is_open = |v: Option<&u8>| v.is_some_and(|&v| v == FREE || v == UNKNOWN);
+        self.cells.clear();
+        self.place.clear();
+        self.place.resize(len, usize::MAX);
+        for (x, v) in a.iter().enumerate() {
+            if is_open(Some(v)) {
+                if let Some(p) = self.place.get_mut(x) {
+                    *p = self.cells.len();
+                }
+                self.cells.push(x);
+            }
+        }
+        let zero = self.cells.len() as u32;
+        let nbrs_of = |x: usize| {
+            let (r, c) = (x / cols, x % cols);
+            [
+                (r + 1 < rows).then(|| x + cols),
+                (r > 0).then(|| x.wrapping_sub(cols)),
+                (c + 1 < cols).then(|| x + 1),
+                (c > 0).then(|| x.wrapping_sub(1)),
+            ]
+        };
+        self.src.clear();
+        self.den.clear();
+        self.nbrs.clear();
+        for &x in &self.cells {
+            let mut slots = [zero; 4];
+            let mut k = 0;
+            let mut den = 0.0;
+            for y in nbrs_of(x).into_iter().flatten() {
+                if is_open(a.get(y)) {
+                    den += 1.0;
+                    if let Some(s) = slots.get_mut(k) {
+                        *s = self.place.get(y).copied().unwrap_or(0) as u32;
+                    }
+                    k += 1;
+                }
+            }
+            self.src.push(if a.get(x) == Some(&UNKNOWN) {
+                known
+            } else {
+                0.0
+            });
+            self.den.push(den + alpha);
+            self.nbrs.push(slots);
+        }
+        let m = self.cells.len();
+        self.cur.clear();
+        self.cur.resize(m + 1, 0.0);
+        self.next.clear();
+        self.next.resize(m + 1, 0.0);
+        for _ in 1..iterations {
+            for (i, out) in self.next.iter_mut().take(m).enumerate() {
+                let (Some(&src), Some(&den), Some(n)) =
+                    (self.src.get(i), self.den.get(i), self.nbrs.get(i))
+                else {
+                    continue;
+                };
+                let at = |j: u32| self.cur.get(j as usize).copied().unwrap_or(0.0);
+                *out = (src + at(n[0]) + at(n[1]) + at(n[2]) + at(n[3])) / den;
+            }
+            std::mem::swap(&mut self.cur, &mut self.next);
+        }
+        self.u.clear();
+        self.u.resize(len, 0.0);
+        if iterations == 0 {
+            return;
+        }
+        // The last sweep, every cell, from the open cells' values of the sweep before.
+        for (x, out) in self.u.iter_mut().enumerate() {
+            let mut s = if a.get(x) == Some(&UNKNOWN) {
+                known
+            } else {
+                0.0
+            };
+            let mut den = 0.0;
+            for y in nbrs_of(x).into_iter().flatten() {
+                if let Some(&p) = self.place.get(y).filter(|&&p| p != usize::MAX) {
+                    den += 1.0;
+                    s += self.cur.get(p).copied().unwrap_or(0.0);
+                }
+            }
+            *out = s / (den + alpha);
+        }
+    }
+}
+
 /// Robot `k`'s next cell (its own if none): the field on its walled-off map, or its nf
 /// fallback's path.
 pub(crate) fn step(
@@ -63,7 +179,7 @@ pub(crate) fn step(
     alpha: f64,
     iterations: u32,
     search: &mut Search,
-    u: &mut Vec<f64>,
+    fld: &mut Field,
 ) -> usize {
     let dims = team.dims;
     let at = team.pos.get(k).copied().unwrap_or(0);
@@ -73,19 +189,25 @@ pub(crate) fn step(
         .zip(team.region(k))
         .map(|(&v, &inr)| if inr { v } else { WALL })
         .collect();
-    field(&a, dims, alpha, iterations, u);
-    search.bfs(dims, at, |c| {
-        a.get(c).is_some_and(|&v| v != WALL && v != AGENT)
-    });
-    let reachable = (0..dims.len()).any(|x| a.get(x) == Some(&UNKNOWN) && search.at(x) != INF);
+    fld.compute(&a, dims, alpha, iterations);
+    let u = &mut fld.u;
+    let reachable = search.bfs_until(
+        dims,
+        at,
+        |c| a.get(c).is_some_and(|&v| v != WALL && v != AGENT),
+        |c| a.get(c) == Some(&UNKNOWN),
+    ) != INF;
     if !reachable {
         fallback_goal(team, k, search);
         let goal = team.goal.get(k).copied().unwrap_or(at);
         let m = team.map(k);
-        search.bfs(dims, at, |c| {
-            m.get(c).is_some_and(|&v| v != WALL && v != AGENT)
-        });
-        for x in search.path(dims, goal, &SNEW) {
+        search.bfs_until(
+            dims,
+            at,
+            |c| m.get(c).is_some_and(|&v| v != WALL && v != AGENT),
+            |c| c == goal,
+        );
+        for &x in search.path(dims, goal, &SNEW) {
             if let Some(v) = u.get_mut(x) {
                 *v = f64::INFINITY;
             }
@@ -151,5 +273,32 @@ mod tests {
         field(&a, dims, 10.0, 100, &mut u);
         assert!(u[11] > u[10] && u[10] > u[9] && u[9] > u[8], "{u:?}");
         assert!(u[8] > 0.0);
+    }
+
+    #[test]
+    fn the_open_cells_field_is_the_reference_one_to_the_bit() {
+        let dims = Dims { rows: 13, cols: 17 };
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut fld = Field::default();
+        let mut u = Vec::new();
+        for case in 0..60 {
+            let a: Vec<u8> = (0..dims.len())
+                .map(|i| {
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    if dims.on_ring(i) {
+                        WALL
+                    } else {
+                        [UNKNOWN, FREE, FREE, WALL, AGENT][(x % 5) as usize]
+                    }
+                })
+                .collect();
+            let iterations = [100, 1, 0, 7][case % 4];
+            field(&a, dims, 10.0, iterations, &mut u);
+            fld.compute(&a, dims, 10.0, iterations);
+            let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&fld.u), bits(&u), "case {case}");
+        }
     }
 }

@@ -45,7 +45,12 @@ pub(crate) fn initial_regions(team: &mut Team, v0: &[i32]) {
 /// and within range or at distance 0 of every member so far), duplicates dropped; every
 /// member of a clique adds the other members' regions as they were before this call. Then
 /// the observer's ownership map is recomputed.
-pub(crate) fn merge_regions(team: &mut Team, obs: &mut CentralObserver) {
+pub(crate) fn merge_regions(
+    team: &mut Team,
+    obs: &mut CentralObserver,
+    memo: &mut [Vec<u64>],
+    pending: &mut Vec<(usize, Vec<usize>)>,
+) {
     let n = team.n();
     let mut cliques: Vec<Vec<usize>> = Vec::new();
     for i in 0..n {
@@ -69,30 +74,55 @@ pub(crate) fn merge_regions(team: &mut Team, obs: &mut CentralObserver) {
     }
     // The published code's sets, in CPython's order (Q2): a member starts from `set` of its
     // own old list, then `|=` the `set` of every other member's old list, clique by clique.
-    let old: Vec<Vec<usize>> = (0..n).map(|k| team.region_order(k).to_vec()).collect();
-    let mut new: Vec<Option<PySet>> = vec![None; n];
-    for q in &cliques {
-        for &a in q {
-            let Some(slot) = new.get_mut(a) else { continue };
-            let set = slot.get_or_insert_with(|| {
-                PySet::from_list(old.get(a).map_or(&[], Vec::as_slice), &team.hash)
-            });
+    // The same inputs give the same list, so a robot whose inputs (the versions of the
+    // lists it starts from and merges, in order) are those of its last merge, which left
+    // its list as it was, keeps it without the set operations.
+    team.build_sets();
+    let mut key: Vec<u64> = Vec::new();
+    for a in 0..n {
+        key.clear();
+        key.push(team.version(a));
+        for q in cliques.iter().filter(|q| q.contains(&a)) {
             for &b in q {
                 if a != b {
-                    set.merge(&PySet::from_list(
-                        old.get(b).map_or(&[], Vec::as_slice),
-                        &team.hash,
-                    ));
+                    key.push(b as u64);
+                    key.push(team.version(b));
                 }
             }
         }
-    }
-    for (k, s) in new.into_iter().enumerate() {
-        if let Some(s) = s {
-            team.set_region_list(k, s.to_list());
+        if key.len() == 1 && team.is_fixed(a) {
+            continue;
         }
+        if memo.get(a).is_some_and(|m| *m == key) {
+            continue;
+        }
+        let Some(mut set) = team.cached_set(a).cloned() else {
+            continue;
+        };
+        for q in cliques.iter().filter(|q| q.contains(&a)) {
+            for &b in q {
+                if a != b {
+                    if let Some(other) = team.cached_set(b) {
+                        set.merge(other);
+                    }
+                }
+            }
+        }
+        let list = set.to_list();
+        if team.region_order(a) == list.as_slice() {
+            if let Some(m) = memo.get_mut(a) {
+                m.clone_from(&key);
+            }
+        }
+        pending.push((a, list));
     }
-    obs.set_owners(team);
+    for (k, list) in pending.drain(..) {
+        team.set_region_list(k, list);
+    }
+    if team.regions_changed {
+        obs.set_owners(team);
+        team.regions_changed = false;
+    }
 }
 
 /// Region reassignment `[CENTRAL]`: every robot whose region is fully known on its own map
@@ -118,9 +148,13 @@ pub(crate) fn reassign_regions(
         let at = team.pos.get(k).copied().unwrap_or(0);
         {
             let m = team.map(k);
-            search.bfs(dims, at, |c| {
-                m.get(c).is_some_and(|&v| v != WALL && v != AGENT)
-            });
+            // Only the nearest cells nobody knows matter.
+            search.bfs_until(
+                dims,
+                at,
+                |c| m.get(c).is_some_and(|&v| v != WALL && v != AGENT),
+                |c| obs.unknown_to_all(c),
+            );
         }
         let mut best: Option<(u32, usize)> = None;
         for x in 0..dims.len() {

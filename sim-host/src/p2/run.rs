@@ -33,7 +33,9 @@ pub(crate) fn run(
     for k in 0..n {
         team.close_ring(k);
     }
-    merge_regions(team, &mut obs);
+    let mut memo = vec![Vec::new(); n];
+    let mut pending = Vec::new();
+    merge_regions(team, &mut obs, &mut memo, &mut pending);
     let mut t = Tally {
         pairs: team.broadcast(),
         ..Tally::default()
@@ -43,7 +45,7 @@ pub(crate) fn run(
     if !is_hedac {
         goal_phase(team, rule, true, &mut s);
     }
-    let mut field = Vec::new();
+    let mut field = hedac::Field::default();
     let mut stalled = 0;
     loop {
         if obs.complete() {
@@ -94,9 +96,9 @@ pub(crate) fn run(
                 *f = false;
             }
             t.pairs += team.broadcast();
-            obs.observe(team);
+            obs.observe_sensed(team, k);
         }
-        merge_regions(team, &mut obs);
+        merge_regions(team, &mut obs, &mut memo, &mut pending);
         reassign_regions(team, &obs, is_hedac, &mut s.search);
         if is_hedac {
             if standstills == n {
@@ -139,9 +141,13 @@ fn path_step(
     let at = team.pos.get(k).copied().unwrap_or(0);
     let goal = team.goal.get(k).copied().unwrap_or(at);
     let (m, v) = (team.map(k), team.visits(k));
-    s.search.bfs(dims, at, |c| {
-        m.get(c).is_some_and(|&x| x != WALL && x != AGENT) && v.get(c).is_some_and(|&n| n <= 4)
-    });
+    // Only the cells nearer than the goal matter to its path.
+    s.search.bfs_until(
+        dims,
+        at,
+        |c| m.get(c).is_some_and(|&x| x != WALL && x != AGENT) && v.get(c).is_some_and(|&n| n <= 4),
+        |c| c == goal,
+    );
     let path = match kind {
         MethodKind::Nf | MethodKind::CuJgr => s.search.path(dims, goal, &LEX),
         MethodKind::CuMnm => s.search.random_path(dims, goal, rng),

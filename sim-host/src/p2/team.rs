@@ -3,6 +3,7 @@
 //! groups' map merges (not counted, `[FREE]`). docs/paper2.md §6.
 
 use super::grid::{AGENT, Dims, FREE, UNKNOWN, WALL, sense};
+use super::pyset::PySet;
 
 /// The robots' own state: nothing here is central.
 #[derive(Clone, Debug)]
@@ -23,6 +24,15 @@ pub(crate) struct Team {
     order: Vec<Vec<usize>>,
     /// CPython's hash of every cell's `(row, col)` tuple (for the set order of merges).
     pub(crate) hash: Vec<u64>,
+    /// `set(order[k])` of every robot, built when first needed after its region changed.
+    set_cache: Vec<Option<PySet>>,
+    /// `list(set(order[k])) == order[k]`, known once `set_cache[k]` is built.
+    fixed: Vec<bool>,
+    /// A number that changes whenever robot `k`'s listed region does.
+    version: Vec<u64>,
+    next_version: u64,
+    /// Some region changed since the observer's ownership map was last rebuilt.
+    pub(crate) regions_changed: bool,
     /// How often each robot left each cell since its last standstill.
     visits: Vec<u32>,
     pub(crate) flag: Vec<bool>,
@@ -47,6 +57,11 @@ impl Team {
             goal: starts.to_vec(),
             region: vec![false; n * len],
             order: vec![Vec::new(); n],
+            set_cache: vec![None; n],
+            fixed: vec![false; n],
+            version: (0..n as u64).collect(),
+            next_version: n as u64,
+            regions_changed: true,
             hash: (0..len)
                 .map(|i| {
                     let (r, c) = dims.rc(i);
@@ -96,6 +111,17 @@ impl Team {
 
     /// Sets robot `k`'s region to the cells of `list`, in that order.
     pub(crate) fn set_region_list(&mut self, k: usize, list: Vec<usize>) {
+        if self.order.get(k) == Some(&list) {
+            return;
+        }
+        self.regions_changed = true;
+        if let Some(c) = self.set_cache.get_mut(k) {
+            *c = None;
+        }
+        if let Some(v) = self.version.get_mut(k) {
+            *v = self.next_version;
+            self.next_version += 1;
+        }
         let len = self.dims.len();
         if let Some(r) = self.region.get_mut(k * len..(k + 1) * len) {
             r.fill(false);
@@ -108,6 +134,39 @@ impl Team {
         if let Some(o) = self.order.get_mut(k) {
             *o = list;
         }
+    }
+
+    /// Builds `set(order[k])` for every robot whose cached set is stale.
+    pub(crate) fn build_sets(&mut self) {
+        for k in 0..self.n() {
+            if self.set_cache.get(k).is_some_and(Option::is_some) {
+                continue;
+            }
+            let list = self.order.get(k).map_or(&[][..], Vec::as_slice);
+            let set = PySet::from_list(list, &self.hash);
+            let fixed = set.to_list() == list;
+            if let Some(f) = self.fixed.get_mut(k) {
+                *f = fixed;
+            }
+            if let Some(c) = self.set_cache.get_mut(k) {
+                *c = Some(set);
+            }
+        }
+    }
+
+    /// `set(order[k])`, as [`build_sets`](Self::build_sets) left it.
+    pub(crate) fn cached_set(&self, k: usize) -> Option<&PySet> {
+        self.set_cache.get(k).and_then(Option::as_ref)
+    }
+
+    /// `list(set(order[k])) == order[k]` (after [`build_sets`](Self::build_sets)).
+    pub(crate) fn is_fixed(&self, k: usize) -> bool {
+        self.fixed.get(k).copied().unwrap_or(false)
+    }
+
+    /// The version of robot `k`'s listed region.
+    pub(crate) fn version(&self, k: usize) -> u64 {
+        self.version.get(k).copied().unwrap_or(u64::MAX)
     }
 
     pub(crate) fn visits(&self, k: usize) -> &[u32] {
