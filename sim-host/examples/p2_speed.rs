@@ -1,5 +1,6 @@
 //! Time per agent step of the p2 model (seconds / (rounds x agents), whole runs including the
-//! initial state), on one thread, on the mazes of the paper2 sweep (seed 1):
+//! initial state), on one thread, on the mazes of the paper2 sweep (seed 1): wall time, and
+//! the process's CPU time (`bench::Clock`): what the code costs when other jobs share the cores):
 //!
 //! ```sh
 //! cargo run --release -p mazeswarm-sim --example p2_speed -- [METHOD [RUNS_15 [RUNS_31]]]
@@ -11,6 +12,7 @@ use std::time::Instant;
 
 use mazeswarm_core::MethodKind;
 use mazeswarm_sim::Maze;
+use mazeswarm_sim::bench::Clock;
 use mazeswarm_sim::p2::{P2Spec, simulate};
 use mazeswarm_sim::sweep::{Group, maze_seed};
 
@@ -38,7 +40,7 @@ fn run() -> anyhow::Result<()> {
     };
     let (r15, r31) = (num(1, 100)?, num(2, 20)?);
     println!(
-        "method {}  ms per agent step (seconds / (rounds x agents)), one thread",
+        "method {}  us per agent step (seconds / (rounds x agents)), one thread",
         method.name()
     );
     for (size, runs) in [(15, r15), (31, r31)] {
@@ -51,15 +53,18 @@ fn run() -> anyhow::Result<()> {
                 scenarios.push((maze, starts, s));
             }
             let t0 = Instant::now();
+            let c0 = Clock::now();
             let mut steps = 0u64;
             for (maze, starts, s) in &scenarios {
                 let r = simulate(maze, starts, &P2Spec::new(method, *s))?;
                 steps += u64::from(r.rounds) * agents as u64;
             }
             let secs = t0.elapsed().as_secs_f64();
+            let cpu = c0.secs();
             println!(
-                "{size}x{size}  agents {agents}  p {p}  {runs} runs  {steps} agent steps  {:.4} ms per agent step",
-                secs * 1e3 / steps.max(1) as f64
+                "{size}x{size}  agents {agents}  p {p}  {runs} runs  {steps} agent steps  {:.2} us wall  {:.2} us CPU per agent step",
+                secs * 1e6 / steps.max(1) as f64,
+                cpu * 1e6 / steps.max(1) as f64
             );
         }
     }
