@@ -84,9 +84,7 @@ pub(crate) fn sense(map: &mut [u8], truth: &[bool], dims: Dims, at: usize, range
         }
     });
     for m in map.iter_mut() {
-        if *m == AGENT {
-            *m = FREE;
-        }
+        *m = if *m == AGENT { FREE } else { *m };
     }
 }
 

@@ -236,10 +236,9 @@ impl Team {
         for k in 0..n {
             let at = self.pos.get(k).copied().unwrap_or(0);
             let m = self.map_mut(k);
+            // Unconditional stores, so that the loop runs on whole vectors.
             for v in m.iter_mut() {
-                if *v == AGENT {
-                    *v = FREE;
-                }
+                *v = if *v == AGENT { FREE } else { *v };
             }
             if let Some(v) = m.get_mut(at) {
                 *v = AGENT;
@@ -259,9 +258,7 @@ impl Team {
                     (&mut b[..len], &a[j * len..(j + 1) * len])
                 };
                 for (x, &y) in mi.iter_mut().zip(mj) {
-                    if *x == UNKNOWN {
-                        *x = y;
-                    }
+                    *x = if *x == UNKNOWN { y } else { *x };
                 }
                 for p in [self.pos[i], self.pos[j]] {
                     if let Some(v) = mi.get_mut(p) {
