@@ -26,6 +26,7 @@
 
 pub mod link;
 pub mod message;
+pub mod relay;
 
 use core::num::NonZeroUsize;
 
@@ -35,6 +36,7 @@ pub use crate::patch::Patch;
 pub use crate::patch::{MAX_LEARNED, MAX_VIEW_RANGE};
 pub use link::{Heard, Link, LinkStats, Listener};
 pub use message::Report;
+pub use relay::RelayPolicy;
 
 use crate::error::SetupError;
 use crate::explorer::{Config, Explorer, Step, StopReason};
@@ -688,6 +690,22 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     /// (docs/decentralized.md §14); learning the cell clears the mark. True if it changed.
     pub fn presume_seen(&mut self, cell: Cell) -> bool {
         self.replica.presume_seen(cell, true)
+    }
+
+    /// Takes in teammate `rep.sender`'s state that another teammate relayed
+    /// (docs/decentralized.md §15), as a late report, if it is newer than the latest this
+    /// robot holds of that teammate (and the teammate has not said it is done); true if it
+    /// did. The caller checks it is newer than any direct report not yet taken in.
+    pub fn hear_relayed(&mut self, rep: &Report) -> bool {
+        let fresh = self
+            .roster
+            .get(rep.sender)
+            .is_some_and(|m| rep.round > m.heard && m.standing != Standing::Done);
+        if self.phase == Phase::New || !self.is_teammate(rep.sender) || !fresh {
+            return false;
+        }
+        self.absorb(rep);
+        true
     }
 
     /// Merges cells a teammate sent outside its turns (a catch-up answer): knowledge only,

@@ -6,7 +6,7 @@
 
 use mazeswarm_core::Cell;
 use mazeswarm_core::grid::Grid;
-use mazeswarm_core::robot::LinkStats;
+use mazeswarm_core::robot::{LinkStats, RelayPolicy};
 use mazeswarm_core::wire::DEFAULT_MTU;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -117,6 +117,55 @@ pub struct Comm {
     /// What robots are told of the cells their teammates have seen beyond what the radio
     /// carried (docs/decentralized.md §14): nothing, by default.
     pub presume: Presume,
+    /// What robots forward of what they heard (`--relay`, docs/decentralized.md §15).
+    pub relay: Relay,
+}
+
+/// What a robot forwards of what it heard to teammates that may lack it (`--relay`;
+/// core's [`RelayPolicy`], docs/decentralized.md §15). A radio's default is
+/// [`Comm::PERFECT`]'s, `deltas`; `Relay::default()`, `off`, is what results written before
+/// relays existed read back as.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Relay {
+    /// Nothing.
+    #[default]
+    Off,
+    /// Cells learned from teammates.
+    Deltas,
+    /// Cells, and teammates' positions, goals, claims and final reports.
+    All,
+}
+
+impl Relay {
+    /// The name the CLI and the outputs use.
+    pub const fn name(self) -> &'static str {
+        self.policy().name()
+    }
+
+    /// The core's policy.
+    pub const fn policy(self) -> RelayPolicy {
+        match self {
+            Relay::Off => RelayPolicy::Off,
+            Relay::Deltas => RelayPolicy::Deltas,
+            Relay::All => RelayPolicy::All,
+        }
+    }
+}
+
+impl std::str::FromStr for Relay {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "off" => Ok(Relay::Off),
+            "deltas" => Ok(Relay::Deltas),
+            "all" => Ok(Relay::All),
+            _ => Err(format!(
+                "unknown relay policy {s:?} (expected off, deltas or all)"
+            )),
+        }
+    }
 }
 
 /// Which unknown cells a robot is told that a teammate has probably seen, so that cu_new
@@ -173,6 +222,9 @@ impl Comm {
         expiry: None,
         zones: false,
         presume: Presume::Off,
+        // Chosen on a pilot (docs/decentralized.md §15); with an infinite range nothing is
+        // relayed, so a perfect radio is the team planner whatever the policy.
+        relay: Relay::Deltas,
     };
 
     /// Frames reach robots within `range` (`None`: all), none lost.
@@ -254,19 +306,30 @@ pub fn line_of_sight<const C: usize>(grid: &Grid<C>, a: Cell, b: Cell) -> bool {
 /// What the radio carried in one run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct AirStats {
-    /// Frames sent (each broadcast once).
+    /// Frames put on the air (each broadcast once).
     pub frames: u64,
-    /// Bytes of the frames sent, headers and CRCs included.
+    /// Bytes of the frames put on the air, every byte counted (headers, CRCs, digests,
+    /// catch-up answers, relays), each broadcast once.
     pub bytes: u64,
+    /// Of those, the bytes of broadcasts that no working teammate was placed to hear (out of
+    /// range or out of sight of every one of them): sent for nobody.
+    pub bytes_wasted: u64,
     /// Cells carried by the frames sent (the follow-up paper's unit).
     pub cells: u64,
     /// Digests sent (the catch-up exchange's first step).
     pub digests: u64,
-    /// Cells robots took from catch-up answers that they did not know.
+    /// Cells robots took from catch-up answers and relays that they did not know.
     pub cells_caught_up: u64,
+    /// Relay messages sent.
+    pub relays: u64,
+    /// Cells carried by the relays sent (also in `cells`).
+    pub cells_relayed: u64,
+    /// Teammates' states forwarded in the relays sent.
+    pub states_relayed: u64,
     /// Frames that reached a robot that would hear them.
     pub received: u64,
-    /// Bytes of the frames received, per receiver.
+    /// Bytes of the frames received, summed over receivers (a frame heard by three robots
+    /// counts three times).
     pub bytes_received: u64,
     /// Frames lost on the way to a robot that would have heard them (per receiver).
     pub dropped: u64,
@@ -313,15 +376,36 @@ impl Air {
         pos: &[Cell],
         deaf: &[bool],
     ) -> Result<(), N::Error> {
-        self.stats.frames += u64::from(after.frames_sent - before.frames_sent);
-        self.stats.bytes += u64::from(after.bytes_sent - before.bytes_sent);
+        // What is on the air is counted from the frames themselves, not from the sender's
+        // word; the link's own count must agree (a test checks it on every golden).
+        let bytes: u64 = frames.iter().map(|f| f.len() as u64).sum();
+        self.stats.frames += frames.len() as u64;
+        self.stats.bytes += bytes;
+        debug_assert_eq!(
+            (frames.len() as u64, bytes),
+            (
+                u64::from(after.frames_sent - before.frames_sent),
+                u64::from(after.bytes_sent - before.bytes_sent)
+            ),
+            "robot {sender}'s link counted other frames than it emitted"
+        );
         self.stats.cells += u64::from(after.cells_sent - before.cells_sent);
         self.stats.digests += u64::from(after.digests_sent - before.digests_sent);
+        self.stats.relays += u64::from(after.relays_sent - before.relays_sent);
+        self.stats.cells_relayed += u64::from(after.cells_relayed - before.cells_relayed);
+        self.stats.states_relayed += u64::from(after.states_relayed - before.states_relayed);
         let Some(&from) = pos.get(sender) else {
             return Ok(());
         };
+        let comm = self.comm;
+        let in_reach = |j: usize, at: Cell| {
+            j != sender && deaf.get(j) != Some(&true) && comm.hears(grid, from, at)
+        };
+        if !pos.iter().enumerate().any(|(j, &at)| in_reach(j, at)) {
+            self.stats.bytes_wasted += bytes;
+        }
         for (j, &at) in pos.iter().enumerate() {
-            if j == sender || deaf.get(j) == Some(&true) || !self.comm.hears(grid, from, at) {
+            if !in_reach(j, at) {
                 continue;
             }
             let Some(node) = nodes.get_mut(j) else {

@@ -33,7 +33,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
 
 use crate::air::Comm;
-use crate::air::Presume;
+use crate::air::{Presume, Relay};
 use crate::node::{Node, NodeSummary, Took};
 use crate::sim::radio::Run;
 use crate::sim::{Maze, Planner, Record, RunResult, RunSpec, SimError};
@@ -160,6 +160,14 @@ pub fn run_hil(
         return Err(HilError::Spawn(format!(
             "--presume {} is a simulator experiment: the robot firmware's serial protocol has no message for it",
             comm.presume.name()
+        )));
+    }
+    // With an infinite range no robot relays anything (nobody can lack what it heard), so a
+    // firmware without relays is the host's robot there.
+    if comm.relay != Relay::Off && comm.range.is_some() {
+        return Err(HilError::Spawn(format!(
+            "--relay {}: the robot firmware does not relay yet (its serial protocol has no setting for it); give --relay off",
+            comm.relay.name()
         )));
     }
     if let Some((k, _)) = faults.kill {

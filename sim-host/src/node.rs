@@ -135,6 +135,8 @@ impl<const C: usize, const A: usize, const WORDS: usize, M: Method<A>> LocalNode
         let _ = self
             .link
             .send(report, self.robot.map(), |f| out.push(f.to_vec()));
+        // Then what it forwards of what it heard (relays on, docs/decentralized.md §15).
+        let _ = self.link.send_relay(&self.robot, |f| out.push(f.to_vec()));
         self.link_secs += t.elapsed().as_secs_f64();
     }
 }

@@ -26,7 +26,7 @@ use mazeswarm_core::{MethodKind, robot::MAX_VIEW_RANGE};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use crate::air::{Comm, CommModel, CommRange, Presume};
+use crate::air::{Comm, CommModel, CommRange, Presume, Relay};
 use crate::energy::Prices;
 use crate::sim::{Faults, Maze, Planner, Record, RunResult, RunSpec, SimError};
 
@@ -82,6 +82,9 @@ pub struct RunSettings {
     pub zones: bool,
     /// What robots are told beyond the radio (`--presume`; off).
     pub presume: Option<Presume>,
+    /// What robots forward of what they heard (`--relay off|deltas|all`; not given: the
+    /// radio's default, [`Comm::PERFECT`]'s).
+    pub relay: Option<Relay>,
     /// Energy prices (`--energy`; a TurtleBot3 Burger's).
     pub energy: Prices,
 }
@@ -110,6 +113,7 @@ impl Default for RunSettings {
             claim_expiry: None,
             zones: false,
             presume: None,
+            relay: None,
             energy: Prices::default(),
         }
     }
@@ -233,6 +237,7 @@ impl RunSettings {
             || self.claim_expiry.is_some()
             || self.zones
             || self.presume.is_some()
+            || self.relay.is_some()
     }
 
     /// The method's parameters.
@@ -257,6 +262,7 @@ impl RunSettings {
             expiry: self.claim_expiry,
             zones: self.zones,
             presume: self.presume.unwrap_or(d.presume),
+            relay: self.relay.unwrap_or(d.relay),
         })
     }
 

@@ -373,3 +373,229 @@ fn a_hardware_in_the_loop_run_refuses_the_oracle() {
         "{err}"
     );
 }
+
+/// Relays (docs/decentralized.md §15), driven by hand: robots with their own planner and
+/// link, an air that delivers every frame to the robots within `air` Manhattan cells of its
+/// sender (`None`: all), and links that believe their radio reaches `rated` cells.
+mod relays {
+    use mazeswarm_core::grid::{Cell, Dir, Grid};
+    use mazeswarm_core::methods::CuNew;
+    use mazeswarm_core::robot::{Heard, Link, RelayPolicy, Report, Robot, RobotConfig};
+    use mazeswarm_core::sense::{AgentId, World, free_run};
+    use mazeswarm_core::wire::dirty_words;
+    use mazeswarm_core::{Config, Knowledge};
+
+    const C: usize = 225;
+    const A: usize = 6;
+    const W: usize = dirty_words(C);
+
+    struct Truth {
+        grid: Grid<C>,
+        pos: Vec<Cell>,
+    }
+
+    impl World for Truth {
+        type Error = ();
+        fn look(&mut self, _: AgentId, from: Cell, dir: Dir, range: u8) -> Result<u8, ()> {
+            Ok(free_run(&self.grid, from, dir, range))
+        }
+        fn drive(&mut self, agent: AgentId, from: Cell, dir: Dir) -> Result<(), ()> {
+            let to = self.grid.dims().step(from, dir).ok_or(())?;
+            if self.pos.contains(&to) || !self.grid.is_free(to) {
+                return Err(());
+            }
+            self.pos[agent] = to;
+            Ok(())
+        }
+    }
+
+    pub(super) struct Team {
+        pub robots: Vec<Robot<C, A, CuNew>>,
+        pub links: Vec<Link<A, W>>,
+        inbox: Vec<Vec<Report>>,
+        truth: Truth,
+        air: Option<u32>,
+        /// Positions after every round.
+        pub trace: Vec<Vec<Cell>>,
+    }
+
+    impl Team {
+        pub fn new(
+            grid: Grid<C>,
+            starts: &[Cell],
+            air: Option<u32>,
+            policy: RelayPolicy,
+            rated: Option<u32>,
+        ) -> Team {
+            let d = grid.dims();
+            let n = starts.len();
+            let cfg = Config::default().with_view_range(1);
+            let robots = (0..n)
+                .map(|i| {
+                    Robot::new(d, starts, i, CuNew::new(0.2), cfg, RobotConfig::default()).unwrap()
+                })
+                .collect();
+            let links = (0..n)
+                .map(|i| {
+                    let mut l = Link::new(i, n, 64, d).unwrap();
+                    l.set_relay(policy, rated);
+                    l
+                })
+                .collect();
+            Team {
+                robots,
+                links,
+                inbox: vec![Vec::new(); n],
+                truth: Truth {
+                    grid,
+                    pos: starts.to_vec(),
+                },
+                air,
+                trace: Vec::new(),
+            }
+        }
+
+        fn deliver(&mut self, from: usize, frames: &[Vec<u8>]) {
+            let d = self.truth.grid.dims();
+            let at = self.truth.pos[from];
+            for j in 0..self.robots.len() {
+                let near = self
+                    .air
+                    .is_none_or(|r| d.manhattan(at, self.truth.pos[j]) <= r);
+                if j == from || !near {
+                    continue;
+                }
+                for f in frames {
+                    if let Heard::Report(r) = self.links[j].receive(f, &mut self.robots[j]) {
+                        self.inbox[j].push(r);
+                    }
+                }
+            }
+        }
+
+        fn send(&mut self, i: usize, rep: Option<&Report>) {
+            let mut out = Vec::new();
+            let (link, robot) = (&mut self.links[i], &self.robots[i]);
+            link.send(rep, robot.map(), |f| out.push(f.to_vec()))
+                .unwrap();
+            link.send_relay(robot, |f| out.push(f.to_vec())).unwrap();
+            self.deliver(i, &out);
+        }
+
+        pub fn start(&mut self) {
+            for i in 0..self.robots.len() {
+                let rep = self.robots[i].start(&mut self.truth).unwrap();
+                self.send(i, Some(&rep));
+            }
+        }
+
+        /// One round; false if nobody acted.
+        pub fn round(&mut self) -> bool {
+            let mut acted = false;
+            for i in 0..self.robots.len() {
+                let heard = std::mem::take(&mut self.inbox[i]);
+                self.robots[i].catch_up(&heard);
+                let rep = self.robots[i].act(&mut self.truth).unwrap_or(None);
+                acted |= rep.as_ref().is_some_and(|r| !r.done);
+                if rep.is_some() || self.links[i].has_pending(self.robots[i].map()) {
+                    self.send(i, rep.as_ref());
+                }
+            }
+            self.trace.push(self.truth.pos.clone());
+            acted
+        }
+
+        pub fn knows(&self, k: usize, c: Cell) -> bool {
+            self.robots[k].map().knowledge(c) != Knowledge::Unknown
+        }
+    }
+
+    /// A corridor 13 cells long; A at its west end, B in the middle, C at its east end: A and
+    /// B hear each other, B and C too, A and C never (range 3, and they stay apart).
+    fn chain(policy: RelayPolicy) -> Team {
+        let g: Grid<C> =
+            Grid::from_ascii("###############\n#.............#\n###############").unwrap();
+        let d = g.dims();
+        let s = [
+            d.cell(1, 1).unwrap(),
+            d.cell(1, 4).unwrap(),
+            d.cell(1, 7).unwrap(),
+        ];
+        let mut t = Team::new(g, &s, Some(3), policy, Some(3));
+        t.start();
+        t.round();
+        t
+    }
+
+    #[test]
+    fn a_relay_carries_knowledge_across_a_chain() {
+        let d = mazeswarm_core::grid::Dims::new(3, 15).unwrap();
+        // Only A sees (1, 2) (view range 1; C stays east of column 6).
+        let west = d.cell(1, 2).unwrap();
+        for policy in [RelayPolicy::Deltas, RelayPolicy::All] {
+            let t = chain(policy);
+            // A and C stayed out of each other's range.
+            for p in &t.trace {
+                assert!(d.manhattan(p[0], p[2]) > 3, "{policy:?}: {p:?}");
+            }
+            // C knows it, through B.
+            assert!(t.knows(2, west), "{policy:?}");
+            assert!(t.links[1].stats().relays_sent > 0, "{policy:?}");
+            // With `all`, C also holds A's position of round 1, which it never heard itself.
+            let a = t.robots[2].roster()[0];
+            if policy == RelayPolicy::All {
+                assert_eq!(a.heard, 1, "{a:?}");
+                assert_eq!(a.pos, t.trace[0][0]);
+                assert!(t.links[2].stats().states_taken > 0);
+            } else {
+                assert_eq!(a.heard, 0);
+            }
+        }
+        // Without relays C knows nothing of it.
+        let t = chain(RelayPolicy::Off);
+        assert!(!t.knows(2, west));
+        assert_eq!(t.robots[2].roster()[0].heard, 0);
+        assert_eq!(t.links[1].stats().relays_sent, 0);
+    }
+
+    /// A perfect air, but links that believe the radio reaches 1 cell: they relay nearly
+    /// everything, every relayed state is older than what the receiver heard directly, every
+    /// relayed cell is already known, and the robots move exactly as without relays.
+    #[test]
+    fn relayed_items_under_a_perfect_radio_change_no_decision() {
+        let mut relayed = 0;
+        for seed in 0..6u64 {
+            for (p, agents) in [(0.85, 4), (0.15, 6), (0.5, 3)] {
+                let (maze, starts) = mazeswarm_sim::Maze::generate(15, p, agents, seed).unwrap();
+                let text = maze.to_rows().join("\n");
+                let grid: Grid<C> = Grid::from_ascii(&text).unwrap();
+                let d = grid.dims();
+                let s: Vec<Cell> = starts.iter().map(|&(r, c)| d.cell(r, c).unwrap()).collect();
+                let run = |policy, rated| {
+                    let mut t = Team::new(grid.clone(), &s, None, policy, rated);
+                    t.start();
+                    for _ in 0..500 {
+                        if !t.round() {
+                            break;
+                        }
+                    }
+                    t
+                };
+                let off = run(RelayPolicy::Off, None);
+                let on = run(RelayPolicy::All, Some(1));
+                assert_eq!(off.trace, on.trace, "seed {seed}, p {p}");
+                for (a, b) in off.robots.iter().zip(&on.robots) {
+                    assert_eq!(a.stop_reason(), b.stop_reason());
+                    assert_eq!(a.goal(), b.goal());
+                }
+                for l in &on.links {
+                    assert_eq!(l.stats().states_taken, 0);
+                    relayed += l.stats().relays_sent;
+                }
+                assert!(off.links.iter().all(|l| l.stats().relays_sent == 0));
+            }
+        }
+        // The relays were there to be ignored.
+        assert!(relayed > 100, "{relayed}");
+    }
+}

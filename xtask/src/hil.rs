@@ -178,11 +178,15 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
     for case in &cases {
         eprintln!("==> hil {}", case.name);
         let started = std::time::Instant::now();
-        let mut hil_args = case.flags.clone();
+        // The robot firmware does not relay yet (docs/decentralized.md §15): both sides
+        // without relays.
+        let mut flags = case.flags.clone();
+        flags.extend(["--relay".to_owned(), "off".to_owned()]);
+        let mut hil_args = flags.clone();
         hil_args.extend(case.hil.iter().cloned());
         hil_args.push("--firmware".to_owned());
         hil_args.push(elf.display().to_string());
-        let mut run_args = case.flags.clone();
+        let mut run_args = flags;
         run_args.extend(case.run.iter().cloned());
         let (h, r) = match (json(&host, "hil", &hil_args), json(&host, "run", &run_args)) {
             (Ok(h), Ok(r)) => (h, r),

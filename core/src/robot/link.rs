@@ -49,10 +49,12 @@ use crate::methods::Method;
 use crate::search::Width;
 use crate::sense::AgentId;
 use crate::wire::{
-    self, DecodeError, DirtySet, EncodeError, Encoder, MAX_BATCH, Message, Receiver, State,
+    self, DecodeError, DirtySet, EncodeError, Encoder, MAX_BATCH, Message, RELAYED_LEN, Receiver,
+    RelayedState, State,
 };
 
-use super::{Patch, Report, Robot};
+use super::relay::{MAX_STATES, Relay, RelayPolicy, StateBytes};
+use super::{Mate, Patch, Report, Robot};
 
 /// Messages in reassembly at once, per link.
 const SLOTS: usize = 2;
@@ -83,8 +85,16 @@ pub struct LinkStats {
     pub digests_sent: u32,
     /// Catch-up answers sent.
     pub catch_ups_sent: u32,
-    /// Cells taken from catch-up answers that were new to this robot.
+    /// Cells taken from catch-up answers and relays that were new to this robot.
     pub cells_caught_up: u32,
+    /// Relay messages sent (docs/decentralized.md §15).
+    pub relays_sent: u32,
+    /// Cells carried by the relays sent (also in `cells_sent`).
+    pub cells_relayed: u32,
+    /// Teammates' states forwarded in the relays sent.
+    pub states_relayed: u32,
+    /// Relayed states taken in: newer than anything this robot had heard of that teammate.
+    pub states_taken: u32,
 }
 
 /// One robot's radio link: its encoder and receiver and the catch-up state (see the module
@@ -105,6 +115,13 @@ pub struct Link<const PEERS: usize, const WORDS: usize> {
     answer_to: u8,
     /// Cells of this turn's report still to send.
     dirty: DirtySet<WORDS>,
+    /// What this robot forwards of what it heard.
+    relay: Relay<PEERS, WORDS>,
+    /// Cells of the teammates' updates heard since this robot's last send, which its next
+    /// catch-up takes in with their turns: a relay does not merge them earlier (relays on).
+    direct: DirtySet<WORDS>,
+    me: u8,
+    team: u8,
     stats: LinkStats,
 }
 
@@ -126,6 +143,7 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
     /// `WORDS` words hold.
     pub fn new(me: AgentId, team: usize, mtu: usize, dims: Dims) -> Option<Self> {
         let me = u8::try_from(me).ok()?;
+        let team_u8 = u8::try_from(team).ok()?;
         if dims.len() > WORDS * 32 {
             return None;
         }
@@ -138,8 +156,24 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
             answer: DirtySet::new(),
             answer_to: 0,
             dirty: DirtySet::new(),
+            relay: Relay::new(),
+            direct: DirtySet::new(),
+            me,
+            team: team_u8,
             stats: LinkStats::default(),
         })
+    }
+
+    /// Sets what this robot forwards of what it heard, and its radio's rated range in
+    /// Manhattan cells (`None`: infinite, so nobody can lack anything and nothing is
+    /// forwarded); relays are off until set (docs/decentralized.md §15).
+    pub fn set_relay(&mut self, policy: RelayPolicy, range: Option<u32>) {
+        self.relay.set(policy, range);
+    }
+
+    /// What this robot forwards.
+    pub const fn relay_policy(&self) -> RelayPolicy {
+        self.relay.policy()
     }
 
     /// The counters.
@@ -155,7 +189,87 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
     /// True if a digest or a catch-up answer waits to be sent for a robot whose map is `map`
     /// (a digest asked for is only due while the map is incomplete).
     pub fn has_pending(&self, map: &KnownMapView) -> bool {
-        (self.ask && !map.is_complete()) || self.digest.is_some() || !self.answer.is_empty()
+        (self.ask && !map.is_complete())
+            || self.digest.is_some()
+            || !self.answer.is_empty()
+            || self.relay.has_pending()
+    }
+
+    /// Sends one [`Message::Relay`] if anything is due (docs/decentralized.md §15): the
+    /// latest states of the teammates `robot` has heard that some teammate in contact may
+    /// lack (with [`RelayPolicy::All`]), and the cells learned from teammates marked when they
+    /// were heard, as many as fit in one body. Call it after [`send`](Self::send).
+    #[inline(never)]
+    pub fn send_relay(
+        &mut self,
+        robot: &dyn Listener,
+        mut emit: impl FnMut(&[u8]),
+    ) -> Result<(), EncodeError> {
+        if self.relay.policy() == RelayPolicy::Off {
+            return Ok(());
+        }
+        let (me, team) = (usize::from(self.me), usize::from(self.team));
+        let now = robot.round();
+        // Nothing before the robot's first catch-up: the updates it heard before its start are
+        // not on its map yet (their cells wait for the next send).
+        if now < 2 {
+            return Ok(());
+        }
+        let dims = robot.map().dims();
+        let mut states: StateBytes = [0; MAX_STATES * RELAYED_LEN];
+        let mut n = 0;
+        for j in (0..team).filter(|&j| j != me) {
+            if n == MAX_STATES {
+                break;
+            }
+            let Some(m) = robot.mate(j) else { continue };
+            let mut mates = (0..team).filter_map(|k| robot.mate(k).map(|m| (k, m)));
+            if m.heard == 0
+                || !self
+                    .relay
+                    .someone_lacks(self.me.into(), j, m.pos, now, dims, &mut mates)
+                || !self.relay.take_state(j, m.heard)
+            {
+                continue;
+            }
+            let st = RelayedState {
+                about: j as u8,
+                round: m.heard as u16,
+                state: State {
+                    pos: m.pos,
+                    goal: m.goal,
+                },
+                done: m.standing == super::Standing::Done,
+            };
+            let Some(slot) = states
+                .get_mut(n * RELAYED_LEN..(n + 1) * RELAYED_LEN)
+                .and_then(|s| <&mut [u8; RELAYED_LEN]>::try_from(s).ok())
+            else {
+                break;
+            };
+            st.write(slot)?;
+            n += 1;
+        }
+        if n == 0 && self.relay.cells.is_empty() {
+            return Ok(());
+        }
+        let before = self.relay.cells.len();
+        let mut out = [0u8; MAX_BATCH];
+        let round = now.saturating_sub(1) as u16;
+        let frames = self.enc.encode_relay(
+            round,
+            states.get(..n * RELAYED_LEN).unwrap_or(&[]),
+            robot.map(),
+            &mut self.relay.cells,
+            &mut out,
+        )?;
+        let cells = before.saturating_sub(self.relay.cells.len());
+        self.stats.relays_sent = sat(self.stats.relays_sent, 1);
+        self.stats.states_relayed = sat(self.stats.states_relayed, n);
+        self.stats.cells_relayed = sat(self.stats.cells_relayed, cells);
+        self.stats.cells_sent = sat(self.stats.cells_sent, cells);
+        count_and_emit(&mut self.stats, frames, &mut emit);
+        Ok(())
     }
 
     /// Sends `report` (if any) and what the catch-up exchange has due — the next part of this
@@ -171,6 +285,8 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
         mut emit: impl FnMut(&[u8]),
     ) -> Result<(), EncodeError> {
         let mut out = [0u8; MAX_BATCH];
+        // The robot's catch-up before this send took in every update heard before it.
+        self.direct.clear();
         if let Some(rep) = report {
             let round = rep.round as u16;
             let state = State {
@@ -274,6 +390,19 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
                     self.ask |= round > h.saturating_add(1) || done;
                     *h = (*h).max(round);
                 }
+                // Cells new to this robot that a teammate in contact may not have heard are
+                // forwarded (relays on).
+                if self.relay.policy() != RelayPolicy::Off {
+                    let lack = lacks(&self.relay, (self.me, self.team), robot, j, state.pos);
+                    for (c, _) in delta.cells() {
+                        if robot.map().is_unknown(c) {
+                            self.direct.mark(c);
+                            if lack {
+                                self.relay.cells.mark(c);
+                            }
+                        }
+                    }
+                }
                 // A turn's cells span at most a patch's square; any others (no robot of
                 // this protocol sends them) are merged at once.
                 let mut learned = Patch::spanning(robot.map().dims(), delta.cells());
@@ -297,21 +426,97 @@ impl<const PEERS: usize, const WORDS: usize> Link<PEERS, WORDS> {
                 Heard::Nothing
             }
             Message::CatchUp { delta, .. } => {
-                let mut new = 0;
-                let mut chunk: Vec<(Cell, Terrain), 16> = Vec::new();
-                for cell in delta.cells() {
-                    if chunk.push(cell).is_err() {
-                        new += robot.learn_cells(&chunk);
-                        chunk.clear();
-                        let _ = chunk.push(cell);
+                let s = usize::from(sender);
+                let at = robot.mate(s).map(|m| m.pos);
+                let who = (self.me, self.team);
+                let relay = at.is_some_and(|at| lacks(&self.relay, who, robot, s, at));
+                let mark = relay.then_some(&mut self.relay.cells);
+                let new = merge(robot, delta.cells(), mark, &self.direct);
+                self.stats.cells_caught_up = sat(self.stats.cells_caught_up, new);
+                Heard::Learned(new)
+            }
+            Message::Relay { states, delta } => {
+                let s = usize::from(sender);
+                let at = robot.mate(s).map(|m| m.pos);
+                let who = (self.me, self.team);
+                let relay = at.is_some_and(|at| lacks(&self.relay, who, robot, s, at));
+                let mark = relay.then_some(&mut self.relay.cells);
+                let new = merge(robot, delta.cells(), mark, &self.direct);
+                self.stats.cells_caught_up = sat(self.stats.cells_caught_up, new);
+                for st in states.iter() {
+                    let j = usize::from(st.about);
+                    let r = widen(robot.round(), st.round);
+                    // Newer than anything heard from `j` directly (taken in or not yet).
+                    let newer = self.heard.get(j).is_some_and(|&h| r > h);
+                    if j == usize::from(self.me) || j >= usize::from(self.team) || !newer {
+                        continue;
+                    }
+                    let rep = Report {
+                        sender: j,
+                        round: r,
+                        pos: st.state.pos,
+                        goal: if st.done { st.state.pos } else { st.state.goal },
+                        done: st.done,
+                        learned: Patch::EMPTY,
+                    };
+                    if robot.take_relayed(&rep) {
+                        self.stats.states_taken = sat(self.stats.states_taken, 1);
                     }
                 }
-                new += robot.learn_cells(&chunk);
-                self.stats.cells_caught_up = sat(self.stats.cells_caught_up, new);
                 Heard::Learned(new)
             }
         }
     }
+}
+
+/// True if some teammate in contact with `robot` may not have heard teammate `from`, who
+/// stood at `at` (relays on; docs/decentralized.md §15).
+fn lacks<const PEERS: usize, const WORDS: usize>(
+    relay: &Relay<PEERS, WORDS>,
+    (me, team): (u8, u8),
+    robot: &dyn Listener,
+    from: usize,
+    at: Cell,
+) -> bool {
+    if relay.policy() == RelayPolicy::Off {
+        return false;
+    }
+    let mut mates = (0..usize::from(team)).filter_map(|k| robot.mate(k).map(|m| (k, m)));
+    relay.someone_lacks(
+        usize::from(me),
+        from,
+        at,
+        robot.round(),
+        robot.map().dims(),
+        &mut mates,
+    )
+}
+
+/// Merges `cells` into `robot`'s map like a catch-up answer, marking those new to it in
+/// `mark` if given; returns how many were new. Cells in `later` are left out: an update the
+/// robot has heard and not yet taken in carries them, and its turn merges them (so that a
+/// perfect radio's relays change nothing of what the robot knows when).
+fn merge<const WORDS: usize>(
+    robot: &mut dyn Listener,
+    cells: wire::delta::DeltaCells<'_>,
+    mut mark: Option<&mut DirtySet<WORDS>>,
+    later: &DirtySet<WORDS>,
+) -> usize {
+    let mut new = 0;
+    let mut chunk: Vec<(Cell, Terrain), 16> = Vec::new();
+    for cell in cells.filter(|&(c, _)| !later.contains(c)) {
+        if let Some(m) = mark.as_deref_mut() {
+            if robot.map().is_unknown(cell.0) {
+                m.mark(cell.0);
+            }
+        }
+        if chunk.push(cell).is_err() {
+            new += robot.learn_cells(&chunk);
+            chunk.clear();
+            let _ = chunk.push(cell);
+        }
+    }
+    new + robot.learn_cells(&chunk)
 }
 
 /// What a [`Link`] needs of the robot it serves to take a frame in: the robot's round, its
@@ -324,6 +529,15 @@ pub trait Listener {
     fn map(&self) -> &KnownMapView;
     /// Merges cells learned outside any turn; returns how many were unknown.
     fn learn_cells(&mut self, cells: &[(Cell, Terrain)]) -> usize;
+    /// Teammate `j` as the robot last heard it (for relays; `None`: not known).
+    fn mate(&self, _j: AgentId) -> Option<Mate> {
+        None
+    }
+    /// Takes in a teammate's state that another teammate relayed, as a late report, if it is
+    /// newer than what the robot holds; true if it did.
+    fn take_relayed(&mut self, _rep: &Report) -> bool {
+        false
+    }
 }
 
 impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width> Listener
@@ -339,6 +553,14 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width> Li
 
     fn learn_cells(&mut self, cells: &[(Cell, Terrain)]) -> usize {
         Robot::learn_cells(self, cells)
+    }
+
+    fn mate(&self, j: AgentId) -> Option<Mate> {
+        self.roster().get(j).copied()
+    }
+
+    fn take_relayed(&mut self, rep: &Report) -> bool {
+        self.hear_relayed(rep)
     }
 }
 

@@ -12,10 +12,12 @@
 use crate::grid::Dims;
 use crate::map::KnownMapView;
 
+#[cfg(doc)]
+use super::RELAYED_LEN;
 use super::delta::{self, DirtySet};
 use super::digest::{self, ENTRY_LEN};
 use super::frame::{HEADER_LEN, Header, OVERHEAD, seal_frame};
-use super::{EncodeError, MAX_BODY, MAX_FRAGMENTS, MAX_MTU, MIN_MTU, Message, State};
+use super::{EncodeError, MAX_BODY, MAX_FRAGMENTS, MAX_MTU, MIN_MTU, Message, Relayed, State};
 
 /// Bytes of a message body besides its cells or digest entries, at most: the variant, a
 /// position, a goal (3 bytes each as varints), the delta's variant and start (1 + 3).
@@ -200,20 +202,43 @@ impl Encoder {
         self.encode_cells(round, Cells::CatchUp(to), map, pending, out)
     }
 
+    /// A [`Message::Relay`]: the teammates' states `states` ([`RELAYED_LEN`] bytes each, as
+    /// [`RelayedState::write`](super::RelayedState::write) writes them) and as many of
+    /// `cells`' cells as fit in the rest of one body, which leave `cells`.
+    pub fn encode_relay<'o, const W: usize>(
+        &mut self,
+        round: u16,
+        states: &[u8],
+        map: &KnownMapView,
+        cells: &mut DirtySet<W>,
+        out: &'o mut [u8],
+    ) -> Result<Frames<'o>, EncodeError> {
+        // The states' length prefix is one byte while they are under 128 bytes.
+        if states.len() + 1 + BODY_RESERVE > MAX_BODY {
+            return Err(EncodeError::TooLarge);
+        }
+        Relayed::new(states, map.dims()).map_err(|_| EncodeError::Invalid)?;
+        self.encode_cells(round, Cells::Relay(states), map, cells, out)
+    }
+
     fn encode_cells<'o, const W: usize>(
         &mut self,
         round: u16,
-        kind: Cells,
+        kind: Cells<'_>,
         map: &KnownMapView,
         dirty: &mut DirtySet<W>,
         out: &'o mut [u8],
     ) -> Result<Frames<'o>, EncodeError> {
         let state = match kind {
             Cells::Update(s) | Cells::Final(s) => Some(s),
-            Cells::CatchUp(_) => None,
+            Cells::CatchUp(_) | Cells::Relay(_) => None,
         };
         check_state(state, map.dims())?;
-        let (sizes, end) = delta::measure(map, dirty, MAX_BODY - BODY_RESERVE);
+        let room = match kind {
+            Cells::Relay(states) => MAX_BODY - BODY_RESERVE - states.len() - 1,
+            _ => MAX_BODY - BODY_RESERVE,
+        };
+        let (sizes, end) = delta::measure(map, dirty, room);
         let (packing, _) = sizes.best();
         let (at, cells, body) = Self::rooms(out)?;
         let d = delta::write(map, dirty, end, packing, cells).ok_or(EncodeError::TooLarge)?;
@@ -221,6 +246,10 @@ impl Encoder {
             Cells::Update(state) => Message::Update { state, delta: d },
             Cells::Final(state) => Message::Final { state, delta: d },
             Cells::CatchUp(to) => Message::CatchUp { to, delta: d },
+            Cells::Relay(states) => Message::Relay {
+                states: Relayed::new(states, map.dims()).map_err(|_| EncodeError::Invalid)?,
+                delta: d,
+            },
         };
         let n = msg.write_body(body)?;
         let frames = self.frames(round, at, n, out)?;
@@ -255,10 +284,11 @@ impl Encoder {
 
 /// Which message carries cells.
 #[derive(Clone, Copy)]
-enum Cells {
+enum Cells<'s> {
     Update(State),
     Final(State),
     CatchUp(u8),
+    Relay(&'s [u8]),
 }
 
 fn check_state(state: Option<State>, dims: Dims) -> Result<(), EncodeError> {

@@ -56,6 +56,102 @@ pub enum Message<'a> {
         /// Newly known cells, as in an update.
         delta: Delta<'a>,
     },
+    /// What the sender heard and forwards to teammates that may not have heard it
+    /// (docs/decentralized.md §15): teammates' latest states and cells it learned from
+    /// teammates.
+    Relay {
+        /// Teammates' states, as their own updates (or final reports) gave them.
+        states: Relayed<'a>,
+        /// Cells learned from teammates.
+        delta: Delta<'a>,
+    },
+}
+
+/// Bytes of one relayed state: teammate, flags, round (2), position (2), goal (2).
+pub const RELAYED_LEN: usize = 8;
+
+/// One teammate's state in a [`Message::Relay`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RelayedState {
+    /// Whose state it is.
+    pub about: u8,
+    /// The round of the update that said it (16 bits, as a frame's header).
+    pub round: u16,
+    /// Its position and goal.
+    pub state: State,
+    /// It came in a final report: the teammate has stopped for good.
+    pub done: bool,
+}
+
+impl RelayedState {
+    /// Writes its [`RELAYED_LEN`] bytes: `about`, flags (bit 0: done), then round,
+    /// position and goal, little-endian.
+    pub fn write(&self, out: &mut [u8; RELAYED_LEN]) -> Result<(), EncodeError> {
+        let (pos, goal) = (index(self.state.pos)?, index(self.state.goal)?);
+        let [r0, r1] = self.round.to_le_bytes();
+        let [p0, p1] = pos.to_le_bytes();
+        let [g0, g1] = goal.to_le_bytes();
+        *out = [self.about, u8::from(self.done), r0, r1, p0, p1, g0, g1];
+        Ok(())
+    }
+}
+
+/// The states of a [`Message::Relay`], [`RELAYED_LEN`] bytes each, checked against the map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Relayed<'a> {
+    bytes: &'a [u8],
+    dims: Dims,
+}
+
+impl<'a> Relayed<'a> {
+    /// States from their bytes (a whole number of entries, flags 0 or 1, cells inside `dims`).
+    pub fn new(bytes: &'a [u8], dims: Dims) -> Result<Self, DecodeError> {
+        if bytes.len() % RELAYED_LEN != 0 {
+            return Err(DecodeError::Malformed);
+        }
+        for e in bytes.chunks_exact(RELAYED_LEN) {
+            let b = |k: usize| e.get(k).copied().unwrap_or(0);
+            if b(1) > 1 {
+                return Err(DecodeError::Malformed);
+            }
+            cell(u16::from_le_bytes([b(4), b(5)]), dims)?;
+            cell(u16::from_le_bytes([b(6), b(7)]), dims)?;
+        }
+        Ok(Relayed { bytes, dims })
+    }
+
+    /// Number of states.
+    pub fn len(&self) -> usize {
+        self.bytes.len() / RELAYED_LEN
+    }
+
+    /// True if there are none.
+    pub fn is_empty(&self) -> bool {
+        self.bytes.is_empty()
+    }
+
+    /// The bytes.
+    pub const fn bytes(&self) -> &'a [u8] {
+        self.bytes
+    }
+
+    /// The states, in order.
+    pub fn iter(&self) -> impl Iterator<Item = RelayedState> + 'a {
+        let dims = self.dims;
+        self.bytes.chunks_exact(RELAYED_LEN).filter_map(move |e| {
+            let b = |k: usize| e.get(k).copied().unwrap_or(0);
+            let w = |k: usize| u16::from_le_bytes([b(k), b(k + 1)]);
+            Some(RelayedState {
+                about: b(0),
+                done: b(1) == 1,
+                round: w(2),
+                state: State {
+                    pos: cell(w(4), dims).ok()?,
+                    goal: cell(w(6), dims).ok()?,
+                },
+            })
+        })
+    }
 }
 
 impl fmt::Display for Message<'_> {
@@ -85,6 +181,9 @@ impl fmt::Display for Message<'_> {
                 state.pos.index(),
                 delta.count()
             ),
+            Message::Relay { states, delta } => {
+                write!(f, "relay: {} states, {} cells", states.len(), delta.count())
+            }
         }
     }
 }
@@ -114,6 +213,12 @@ enum Body<'a> {
     Final {
         pos: u16,
         goal: u16,
+        #[serde(borrow)]
+        delta: WireDelta<'a>,
+    },
+    Relay {
+        #[serde(borrow)]
+        states: &'a [u8],
         #[serde(borrow)]
         delta: WireDelta<'a>,
     },
@@ -211,6 +316,10 @@ impl<'a> Message<'a> {
                 },
                 delta: delta.check(dims)?,
             },
+            Body::Relay { states, delta } => Message::Relay {
+                states: Relayed::new(states, dims)?,
+                delta: delta.check(dims)?,
+            },
         })
     }
 
@@ -236,6 +345,10 @@ impl<'a> Message<'a> {
             Message::Final { state, delta } => Body::Final {
                 pos: index(state.pos)?,
                 goal: index(state.goal)?,
+                delta: WireDelta::of(&delta),
+            },
+            Message::Relay { states, delta } => Body::Relay {
+                states: states.bytes,
                 delta: WireDelta::of(&delta),
             },
         };

@@ -64,7 +64,7 @@ pub use delta::{Applied, Delta, DirtySet, Packing, apply, apply_and_mark, dirty_
 pub use digest::{Digest, select};
 pub use encoder::{Encoder, Frames, MAX_BATCH};
 pub use frame::{Frame, Header, read_frame};
-pub use message::{Message, State};
+pub use message::{Message, RELAYED_LEN, Relayed, RelayedState, State};
 pub use reassembly::{Receiver, Stats};
 
 /// The format's version: the first byte of every frame.

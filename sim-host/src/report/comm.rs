@@ -89,6 +89,8 @@ struct Cell {
     all_know_share: f64,
     cells: Summary,
     bytes: f64,
+    /// Bytes received, summed over receivers (`radio_rx_bytes`, the run's `comm_bytes_heard`).
+    heard: f64,
     dropped: f64,
 }
 
@@ -115,6 +117,7 @@ fn cell(rows: &[RunRow], c: &Condition, v: &Variant, g: &Group) -> Option<Cell> 
         all_know_share: know.len() as f64 / n,
         cells: of(&|r| r.comm_cells as f64),
         bytes: mean(&|r| r.comm_bytes as f64),
+        heard: mean(&|r| r.radio_rx_bytes as f64),
         dropped: mean(&|r| r.frames_dropped as f64),
     })
 }
@@ -232,14 +235,17 @@ fn comparison(md: &mut String, cfg: &SweepConfig, rows: &[RunRow], c: &Condition
          how it counts in docs/paper2.md) against condition `{}` on our own mazes. Its CU-LVP \
          (`{CU_LVP}`) is compared with our decentralized cu_new; its communication counts a \
          whole map (2 x rows x cols cells) per ordered pair of robots in range after every move, \
-         ours the cells our frames carry. Ratios are ours / theirs.\n",
+         ours the cells our frames carry. In bytes, theirs are those cells at 2 bits each without \
+         any header (cells / 4: a map's exchange priced for a receiver), ours every byte our \
+         frames put on the air (headers, CRCs, positions, digests, catch-up answers, relays) \
+         counted once per robot that received it. Ratios are ours / theirs.\n",
         c.label()
     );
     let _ = writeln!(
         md,
-        "| size | p | agents | method | rounds (ours) | rounds (theirs) | ratio | cost (ours) | cost (theirs) | cells (ours) | cells (theirs) | ratio |\n|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "| size | p | agents | method | rounds (ours) | rounds (theirs) | ratio | cost (ours) | cost (theirs) | cells (ours) | cells (theirs) | ratio | bytes heard (ours) | bytes at 2 bits/cell (theirs) | ratio |\n|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
-    let (mut rows_cmp, mut fewer_rounds, mut within_10) = (0, 0, 0);
+    let (mut rows_cmp, mut fewer_rounds, mut within_10, mut bytes_within_10) = (0, 0, 0, 0);
     for g in cfg.groups() {
         for p in paper
             .iter()
@@ -257,6 +263,13 @@ fn comparison(md: &mut String, cfg: &SweepConfig, rows: &[RunRow], c: &Condition
             } else {
                 "-".to_owned()
             };
+            // Their cells at 2 bits each, no header: what a receiver of their maps gets.
+            let their_bytes = p.comm_cost_mean / 4.0;
+            let br = if their_bytes > 0.0 {
+                format!("{:.3}", x.heard / their_bytes)
+            } else {
+                "-".to_owned()
+            };
             let name = if p.method == CU_LVP {
                 "cu_new vs CU-LVP".to_owned()
             } else {
@@ -264,7 +277,7 @@ fn comparison(md: &mut String, cfg: &SweepConfig, rows: &[RunRow], c: &Condition
             };
             let _ = writeln!(
                 md,
-                "| {0}x{0} | {1} | {2} | {3} | {4:.2} | {5:.2} | {6:.3} | {7:.1} | {8:.1} | {9:.0} | {10:.0} | {11} |",
+                "| {0}x{0} | {1} | {2} | {3} | {4:.2} | {5:.2} | {6:.3} | {7:.1} | {8:.1} | {9:.0} | {10:.0} | {11} | {12:.0} | {13:.0} | {14} |",
                 g.size,
                 g.p,
                 g.agents,
@@ -276,12 +289,16 @@ fn comparison(md: &mut String, cfg: &SweepConfig, rows: &[RunRow], c: &Condition
                 p.cost_mean,
                 x.cells.mean,
                 p.comm_cost_mean,
-                cr
+                cr,
+                x.heard,
+                their_bytes,
+                br
             );
             if p.method == CU_LVP && g.agents >= 2 {
                 rows_cmp += 1;
                 fewer_rounds += usize::from(x.rounds.mean < p.rounds_mean);
                 within_10 += usize::from(x.cells.mean <= 0.1 * p.comm_cost_mean);
+                bytes_within_10 += usize::from(x.heard <= 0.1 * their_bytes);
             }
         }
     }
@@ -290,8 +307,8 @@ fn comparison(md: &mut String, cfg: &SweepConfig, rows: &[RunRow], c: &Condition
         let _ = writeln!(
             md,
             "On the {rows_cmp} rows with 2 or more agents, decentralized cu_new needs fewer rounds \
-             than CU-LVP on **{fewer_rounds}** and at most 10% of its communication on \
-             **{within_10}**.\n"
+             than CU-LVP on **{fewer_rounds}**, at most 10% of its communication in cells on \
+             **{within_10}** and in bytes per receiver on **{bytes_within_10}**.\n"
         );
     }
 }

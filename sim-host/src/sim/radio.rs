@@ -24,7 +24,7 @@ use serde::Serialize;
 
 use super::view::{Scene, show_scene};
 use super::{Maze, Record, RunResult, RunSpec, SimError};
-use crate::air::{Air, Comm, CommModel, Presume};
+use crate::air::{Air, Comm, CommModel, Presume, Relay};
 use crate::node::{LocalNode, Node};
 use crate::tier::{InTier, Tier};
 
@@ -46,6 +46,8 @@ pub struct CommStats {
     /// What the robots were told beyond the radio (`--presume`); left out when nothing.
     #[serde(skip_serializing_if = "Presume::is_off")]
     pub presume: Presume,
+    /// What robots forwarded of what they heard (`--relay`).
+    pub relay: Relay,
     /// The first round after which every robot's own map was complete, counting the reports
     /// it has received by then (`None`: some robot stopped without it).
     pub rounds_all_know: Option<u32>,
@@ -56,8 +58,15 @@ pub struct CommStats {
     /// Moves of all robots over the whole simulation (the result's `cost` counts up to its
     /// `rounds`).
     pub cost_all: u64,
-    /// Bytes of the frames sent (each broadcast once), headers and CRCs included.
+    /// Every byte put on the air (headers, CRCs, positions, digests, catch-up answers,
+    /// relays), each broadcast counted once.
     pub comm_bytes: u64,
+    /// Bytes received, summed over receivers: a frame heard by three robots counts three
+    /// times (frames lost on the way are not received).
+    pub comm_bytes_heard: u64,
+    /// Bytes of the broadcasts that no working teammate was placed to hear (a robot cannot
+    /// know that nobody is in range, so it sends them anyway, docs/decentralized.md §8).
+    pub comm_bytes_wasted: u64,
     /// Frames sent (each broadcast once).
     pub comm_frames: u64,
     /// Cells carried by the frames sent: the follow-up paper's unit (which counts a whole
@@ -71,8 +80,14 @@ pub struct CommStats {
     pub frames_rejected: u64,
     /// Digests sent: robots heard again after a gap asking what they missed.
     pub digests: u64,
-    /// Cells robots learned from catch-up answers.
+    /// Cells robots learned from catch-up answers and relays.
     pub cells_caught_up: u64,
+    /// Relay messages sent (docs/decentralized.md §15).
+    pub relays: u64,
+    /// Cells carried by the relays (also in `comm_cells`).
+    pub cells_relayed: u64,
+    /// Teammates' states forwarded in the relays.
+    pub states_relayed: u64,
     /// Times a teammate's claims lapsed on some robot.
     pub lapses: u64,
     /// Moves the world refused because a robot was in the way.
@@ -324,7 +339,7 @@ impl<const C: usize> Run<'_, C> {
                 self.config,
                 RobotConfig::with_expiry(expiry).with_zones(self.comm.zones),
             )?;
-            let link = Link::new(i, n, self.comm.mtu, dims).ok_or_else(|| {
+            let mut link = Link::new(i, n, self.comm.mtu, dims).ok_or_else(|| {
                 SimError::Radio(format!(
                     "no radio link for {n} robots with an MTU of {} on a {}x{} map",
                     self.comm.mtu,
@@ -332,6 +347,7 @@ impl<const C: usize> Run<'_, C> {
                     dims.cols()
                 ))
             })?;
+            link.set_relay(self.comm.relay.policy(), self.comm.range);
             nodes.push(LocalNode::new(robot, link));
         }
         // What the method says of itself, asked of a robot's own (not of one more built).
@@ -621,10 +637,13 @@ impl<const C: usize> Run<'_, C> {
             zones: self.comm.zones,
             claim_expiry: self.comm.expiry.unwrap_or(DEFAULT_EXPIRY),
             presume: self.comm.presume,
+            relay: self.comm.relay,
             rounds_all_know: all_know,
             rounds_simulated,
             cost_all: cost,
             comm_bytes: on_air.bytes,
+            comm_bytes_heard: on_air.bytes_received,
+            comm_bytes_wasted: on_air.bytes_wasted,
             comm_frames: on_air.frames,
             comm_cells: on_air.cells,
             frames_received: on_air.received,
@@ -632,6 +651,9 @@ impl<const C: usize> Run<'_, C> {
             frames_rejected: on_air.rejected,
             digests: on_air.digests,
             cells_caught_up: on_air.cells_caught_up,
+            relays: on_air.relays,
+            cells_relayed: on_air.cells_relayed,
+            states_relayed: on_air.states_relayed,
             lapses,
             bumps,
             robot_stops: summaries

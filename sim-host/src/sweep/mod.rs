@@ -27,7 +27,7 @@ use mazeswarm_core::{MethodKind, StopReason};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::air::{Comm, CommModel, CommRange, Presume};
+use crate::air::{Comm, CommModel, CommRange, Presume, Relay};
 use crate::sim::{Maze, Record, RunSpec, StopReasonDef, simulate};
 
 pub use error::SweepError;
@@ -118,6 +118,10 @@ pub struct SweepConfig {
     /// (`Comm::presume`; an experiment when not `off`).
     #[serde(default, skip_serializing_if = "is_default")]
     pub presume: Presume,
+    /// What robots forward of what they heard in the decentralized conditions
+    /// (`Comm::relay`, docs/decentralized.md §15).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub relay: Relay,
 }
 
 fn is_default<T: Default + PartialEq>(t: &T) -> bool {
@@ -161,6 +165,7 @@ impl SweepConfig {
             claim_expiry: None,
             zones: false,
             presume: Presume::Off,
+            relay: Comm::PERFECT.relay,
         }
     }
 
@@ -639,6 +644,7 @@ pub fn run_with(
                 expiry: cfg.claim_expiry,
                 zones: cfg.zones,
                 presume: cfg.presume,
+                relay: cfg.relay,
                 ..Comm::PERFECT
             };
             let spec = RunSpec {

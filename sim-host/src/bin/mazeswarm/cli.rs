@@ -260,6 +260,10 @@ pub(crate) struct SweepArgs {
     /// oracle needs it among --methods).
     #[arg(long, value_name = "MODE")]
     pub(crate) presume: Option<mazeswarm_sim::air::Presume>,
+    /// What robots forward of what they heard, in the decentralized conditions (see `run
+    /// --relay`): off, deltas (the default) or all.
+    #[arg(long, value_name = "POLICY")]
+    pub(crate) relay: Option<mazeswarm_sim::air::Relay>,
 }
 
 #[derive(Args, Debug, Clone, Copy)]
@@ -446,6 +450,12 @@ pub(crate) struct CommArgs {
     /// implies --decentralized. Default when on the radio: off.
     #[arg(long, value_name = "MODE")]
     pub(crate) presume: Option<mazeswarm_sim::air::Presume>,
+    /// What a robot forwards of what it heard to teammates that may lack it
+    /// (docs/decentralized.md §15): `off`, `deltas` (cells learned from teammates) or `all`
+    /// (cells, and teammates' positions, goals, claims and final reports); implies
+    /// --decentralized. Default when on the radio: deltas (chosen on a pilot).
+    #[arg(long, value_name = "POLICY")]
+    pub(crate) relay: Option<mazeswarm_sim::air::Relay>,
 }
 
 #[derive(Args, Debug, Clone)]

@@ -20,7 +20,8 @@ impl ReplayArgs {
             || c.mtu.is_some()
             || c.claim_expiry.is_some()
             || c.zones
-            || c.presume.is_some();
+            || c.presume.is_some()
+            || c.relay.is_some();
         if !on {
             return Ok(Planner::Team);
         }
@@ -39,6 +40,7 @@ impl ReplayArgs {
             expiry: c.claim_expiry,
             zones: c.zones,
             presume: c.presume.unwrap_or(d.presume),
+            relay: c.relay.unwrap_or(d.relay),
         }))
     }
 }

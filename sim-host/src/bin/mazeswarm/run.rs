@@ -37,6 +37,7 @@ impl RunArgs {
         s.claim_expiry = c.claim_expiry;
         s.zones = c.zones;
         s.presume = c.presume;
+        s.relay = c.relay;
         s.energy = self.energy.energy;
         s
     }
@@ -242,6 +243,11 @@ pub(crate) fn print_text(
         )?;
         writeln!(
             w,
+            "                 {} bytes heard (summed over receivers), {} bytes sent for nobody",
+            c.comm_bytes_heard, c.comm_bytes_wasted
+        )?;
+        writeln!(
+            w,
             "                 {} frames lost, {} rejected; {} digests, {} cells caught up",
             c.frames_dropped, c.frames_rejected, c.digests, c.cells_caught_up
         )?;
@@ -249,6 +255,14 @@ pub(crate) fn print_text(
             w,
             "                 {} claim lapses, {} bumps",
             c.lapses, c.bumps
+        )?;
+        writeln!(
+            w,
+            "relay            {}: {} relays, {} cells and {} states forwarded",
+            c.relay.name(),
+            c.relays,
+            c.cells_relayed,
+            c.states_relayed
         )?;
         writeln!(w, "robot stops      {}", c.robot_stops.join(" "))?;
     }

@@ -184,6 +184,7 @@ fn config(a: &SweepArgs) -> anyhow::Result<SweepConfig> {
         // The preset's zones (paper2) or the flags'.
         zones: (a.zones || protocol.zones) && !a.no_zones,
         presume: a.presume.unwrap_or(defaults.presume),
+        relay: a.relay.unwrap_or(protocol.relay),
     };
     // The radio flags set the decentralized conditions: without one they would do nothing.
     if !cfg.conditions().iter().any(|c| c.range.is_some()) {
@@ -194,6 +195,7 @@ fn config(a: &SweepArgs) -> anyhow::Result<SweepConfig> {
             ("--zones", a.zones),
             ("--no-zones", a.no_zones),
             ("--presume", a.presume.is_some()),
+            ("--relay", a.relay.is_some()),
         ];
         if let Some((flag, _)) = radio.iter().find(|r| r.1) {
             anyhow::bail!(
