@@ -186,6 +186,9 @@ fn the_paper2_preset_runs_its_protocol_and_compares_with_the_table() {
     let report = std::fs::read_to_string(out_dir.join("report.md")).unwrap();
     assert!(report.contains("### Against the follow-up paper"));
     assert!(report.contains("| 31x31 | 0.15 | 20 | cu_new vs CU-LVP |"));
+    // Ours in bytes per receiver beside theirs at 2 bits a cell.
+    assert!(report.contains("| bytes heard (ours) | bytes at 2 bits/cell (theirs) | ratio |"));
+    assert!(report.contains("and in bytes per receiver on"));
     assert!(!report.contains("| 15x15 | 0.15 | 20 |"));
     assert!(out_dir.join("plots/comm-cells-31.png").exists());
     let _ = std::fs::remove_dir_all(&out_dir);

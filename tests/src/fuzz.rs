@@ -77,7 +77,8 @@ pub fn frame(data: &[u8]) {
             match m {
                 Message::Update { delta, .. }
                 | Message::CatchUp { delta, .. }
-                | Message::Final { delta, .. } => {
+                | Message::Final { delta, .. }
+                | Message::Relay { delta, .. } => {
                     let _ = wire::apply(&mut map, &delta);
                 }
                 Message::Digest { digest, .. } => {

@@ -418,6 +418,44 @@ mod tests {
     }
 
     #[test]
+    fn a_relay_round_trips_and_bad_states_are_refused() {
+        let d = Dims::new(15, 15).unwrap();
+        let st = RelayedState {
+            about: 2,
+            round: 300,
+            state: State {
+                pos: d.cell(3, 4).unwrap(),
+                goal: d.cell(5, 6).unwrap(),
+            },
+            done: true,
+        };
+        let mut bytes = [0u8; RELAYED_LEN];
+        st.write(&mut bytes).unwrap();
+        assert_eq!(bytes, [2, 1, 44, 1, 49, 0, 81, 0]);
+        let m = Message::Relay {
+            states: Relayed::new(&bytes, d).unwrap(),
+            delta: Delta::EMPTY,
+        };
+        let mut out = [0u8; MAX_BODY];
+        let n = m.write_body(&mut out).unwrap();
+        // Variant 4, 8 state bytes with their length, the empty delta.
+        assert_eq!(n, 1 + 1 + 8 + 3);
+        let back = Message::parse(&out[..n], d).unwrap();
+        assert_eq!(back, m);
+        let Message::Relay { states, .. } = back else {
+            panic!("{back:?}")
+        };
+        assert_eq!(states.iter().collect::<heapless::Vec<_, 2>>(), [st]);
+        let mut flags = bytes;
+        flags[1] = 2;
+        assert_eq!(Relayed::new(&flags, d), Err(DecodeError::Malformed));
+        assert_eq!(Relayed::new(&bytes[..7], d), Err(DecodeError::Malformed));
+        let mut far = bytes;
+        far[5] = 9;
+        assert_eq!(Relayed::new(&far, d), Err(DecodeError::OutOfRange));
+    }
+
+    #[test]
     fn unknown_variant_is_malformed() {
         let d = Dims::new(15, 15).unwrap();
         assert_eq!(Message::parse(&[7, 0, 0], d), Err(DecodeError::Malformed));
