@@ -118,7 +118,7 @@ def run(**settings: Any) -> Dict[str, Any]:
     ``view_range``, ``lambda_``, ``hedac_alpha``, ``hedac_iterations``, ``hedac_field``,
     ``method_seed``, ``fail`` (a list of ``(robot, round)``), ``loss_prob``, and the radio's
     ``decentralized``, ``comm_range`` (cells, ``"inf"`` or ``"quarter"``), ``comm_model``,
-    ``mtu``, ``claim_expiry``, ``zones``, ``presume``; ``energy``. Returns the dict
+    ``mtu``, ``claim_expiry``, ``zones``, ``presume``, ``relay``; ``energy``. Returns the dict
     ``mazeswarm run --json`` prints for the same flags."""
     if "lambda_" in settings:
         settings["lambda"] = settings.pop("lambda_")
