@@ -471,7 +471,7 @@ fn measure_robot(dir: &Path, objdump: Option<&PathBuf>) -> Result<BTreeMap<Strin
             Command::new(&host)
                 .args(["hil", "--json", "--method", "cu_new"])
                 .args(["--agents", &robots.to_string(), "--obstacle-prob", p])
-                .args(["--comm-range", "4", "--firmware"])
+                .args(["--comm-range", "4", "--relay", "off", "--firmware"])
                 .arg(&path),
         )?;
         let v: serde_json::Value = serde_json::from_str(out.trim())
