@@ -119,7 +119,7 @@ def run(**settings: Any) -> Dict[str, Any]:
     ``lambda_``, ``hedac_alpha``, ``hedac_iterations``, ``hedac_field`` (``"f64"``, ``"f32"``
     or ``"fixed"``), ``method_seed``, ``fail`` (a list of ``(robot, round)``), ``loss_prob``,
     and the radio's ``decentralized``, ``comm_range`` (cells, ``"inf"`` or ``"quarter"``),
-    ``comm_model``, ``mtu``, ``claim_expiry``, ``zones``, ``presume``; ``energy``. Returns the
+    ``comm_model``, ``mtu``, ``claim_expiry``, ``zones``, ``presume``, ``relay``; ``energy``. Returns the
     dict ``mazeswarm run --json`` prints for the same flags. (``--render``, ``--view-of``,
     ``--gif`` and ``--json`` are the command line's outputs, not keywords.)"""
     if "lambda_" in settings:
