@@ -41,8 +41,58 @@ use crate::explorer::{Config, Explorer, Step, StopReason};
 use crate::grid::{Cell, Dims, Dir, Terrain};
 use crate::map::{Knowledge, KnownMap, KnownMapView};
 use crate::methods::Method;
-use crate::search::Width;
+use crate::search::{Blocking, Width};
 use crate::sense::{AgentId, World};
+
+/// Turns a robot in its endgame waits behind a cell a teammate holds, or next to the
+/// teammate it carries its map to, before it moves on (docs/decentralized.md §15).
+const MULE_WAIT: u8 = 3;
+
+/// Turns without a move after which a robot in its endgame gives up the teammate it goes to.
+const GIVE_UP: u8 = 8;
+
+/// Turns without a move after which it gives up the unknown cells it goes for.
+const GIVE_UP_EXPLORING: u8 = 24;
+
+/// True if a robot standing on `c` blocks no way between its free neighbours: they are
+/// connected through the ring of eight cells around it (one run of free cells that holds
+/// every free orthogonal neighbour). A dead end, a room's cell or its corner is clear; a
+/// corridor, a crossing or a dead end's mouth is not.
+fn is_clear(map: &KnownMapView, c: Cell) -> bool {
+    let dims = map.dims();
+    // The ring, clockwise from north; even positions are the orthogonal neighbours.
+    const RING: [Dir; 8] = [
+        Dir::N,
+        Dir::NE,
+        Dir::E,
+        Dir::SE,
+        Dir::S,
+        Dir::SW,
+        Dir::W,
+        Dir::NW,
+    ];
+    let free = |d: Dir| {
+        dims.step(c, d)
+            .is_some_and(|x| map.knowledge(x) == Knowledge::Free)
+    };
+    let f = RING.map(free);
+    // Walk the ring from a cell that is not free, closing each run of free cells at the
+    // next one that is not; a ring all free is one run.
+    let Some(s) = f.iter().position(|&x| !x) else {
+        return true;
+    };
+    let (mut runs, mut orth) = (0u8, false);
+    for k in 1..=8 {
+        let i = (s + k) % 8;
+        if f.get(i).copied().unwrap_or(false) {
+            orth |= i % 2 == 0;
+        } else {
+            runs += u8::from(orth);
+            orth = false;
+        }
+    }
+    runs <= 1
+}
 
 /// Rounds without a report after which a teammate's claims lapse, by default.
 pub const DEFAULT_EXPIRY: u32 = 10;
@@ -137,6 +187,10 @@ enum Phase {
     Started,
     /// Playing rounds.
     Running,
+    /// Its replica has stopped, but the robot still acts (docs/decentralized.md §15): it
+    /// explores what it can still reach, carries its map to teammates it believes behind,
+    /// and leaves corridors before it parks.
+    Endgame,
     /// Its final report is sent: it only listens.
     Silent,
 }
@@ -155,7 +209,33 @@ pub struct Robot<const CELLS: usize, const AGENTS: usize, M, S: Width = u16> {
     round: u32,
     phase: Phase,
     stats: RobotStats,
+    /// The endgame's state (§15).
+    end: End,
 }
+
+/// What a robot's endgame (docs/decentralized.md §15) keeps: 12 bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct End {
+    /// Teammates whose last reported cell it has gone to (bit `j`), given up as targets.
+    visited: u64,
+    /// Turns in a row it waited behind a cell held by a teammate, or stood next to its target.
+    waits: u8,
+    /// Its final report is sent: its reports are final ones from now on.
+    final_sent: bool,
+    /// It has nothing left to do: it stays where it is, only listens and answers.
+    parked: bool,
+    /// It no longer goes for cells it does not know (blocked for too long).
+    gave_up: bool,
+    /// What it goes for: a teammate's index, [`EXPLORE`] or [`PARK`].
+    aim: u8,
+    /// Turns spent on that aim (without learning a cell).
+    turns: u16,
+}
+
+/// [`End::aim`]: unknown cells.
+const EXPLORE: u8 = 254;
+/// [`End::aim`]: a clear cell to park on.
+const PARK: u8 = 255;
 
 /// A robot's world seen through its own turn: the link of a central planner does not exist
 /// (every reading is the robot's own), and a refused move is remembered.
@@ -278,6 +358,15 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
                 lapses: 0,
                 bumps: 0,
             },
+            end: End {
+                visited: 0,
+                waits: 0,
+                final_sent: false,
+                parked: false,
+                gave_up: false,
+                aim: PARK,
+                turns: 0,
+            },
         }
     }
 
@@ -328,6 +417,15 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         self.round = 0;
         self.phase = Phase::New;
         self.stats = RobotStats::default();
+        self.end = End {
+            visited: 0,
+            waits: 0,
+            final_sent: false,
+            parked: false,
+            gave_up: false,
+            aim: PARK,
+            turns: 0,
+        };
         Ok(())
     }
 
@@ -431,6 +529,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     // would otherwise also hold the locals of every turn's step at once (robot.ram_total).
     #[inline(never)]
     pub fn act<W: World>(&mut self, world: &mut W) -> Result<Option<Report>, W::Error> {
+        if self.phase == Phase::Endgame {
+            return self.endgame(world);
+        }
         if self.phase != Phase::Running {
             return Ok(None);
         }
@@ -457,9 +558,28 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             }
         };
         match step {
-            Step::Finished(_) => {
-                self.phase = Phase::Silent;
-                return Ok(Some(self.report(at, Patch::EMPTY, true)));
+            Step::Finished(reason) => {
+                let idle = matches!(
+                    reason,
+                    StopReason::Stuck | StopReason::Stalled | StopReason::NoProgress
+                );
+                if idle && !self.view_exact() && self.unknown_reachable() {
+                    // Stuck on what may be stale news of its teammates: it plans again.
+                    self.phase = Phase::Endgame;
+                    return self.endgame(world);
+                }
+                let goes_on = idle || reason == StopReason::Explored;
+                self.phase = if goes_on && self.open_mate() {
+                    Phase::Endgame
+                } else {
+                    Phase::Silent
+                };
+                self.end.final_sent = true;
+                let report = self.report(at, Patch::EMPTY, true);
+                if self.phase == Phase::Endgame {
+                    self.round += 1;
+                }
+                return Ok(Some(report));
             }
             Step::Moved { from, to, .. } => {
                 self.refresh(from);
@@ -484,6 +604,194 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     ) -> Result<Option<Report>, W::Error> {
         self.catch_up(inbox);
         self.act(world)
+    }
+
+    /// True if this robot's news of every teammate is as fresh as perfect communication
+    /// would make it: each was heard at its latest turn (or said it stopped, this round), none
+    /// lapsed, no move of its own refused. Then a stop is the team planner's own.
+    fn view_exact(&self) -> bool {
+        let round = self.round;
+        self.stats.bumps == 0
+            && self.roster.iter().enumerate().all(|(j, m)| {
+                j == self.me
+                    || match m.standing {
+                        Standing::Heard => m.heard.saturating_add(1) >= round,
+                        Standing::Done => m.heard >= round,
+                        Standing::Lapsed => false,
+                    }
+            })
+    }
+
+    /// Makes `aim` the endgame's aim (a teammate's index, [`EXPLORE`] or [`PARK`]),
+    /// counting its turns from 0 if it is a new one; true if it was already the aim.
+    fn aim(&mut self, aim: u8) -> bool {
+        if self.end.aim == aim {
+            return true;
+        }
+        self.end.aim = aim;
+        self.end.turns = 0;
+        false
+    }
+
+    /// True if some teammate has not said it stopped.
+    fn open_mate(&self) -> bool {
+        self.roster
+            .iter()
+            .enumerate()
+            .any(|(j, m)| j != self.me && m.standing != Standing::Done)
+    }
+
+    /// True if an unknown cell is reachable from this robot on its map (walls block,
+    /// robots do not).
+    fn unknown_reachable(&mut self) -> bool {
+        let me = self.me;
+        self.replica
+            .endgame_step(me, Blocking::NoAgents, None, |m, c| m.is_unknown(c))
+            .is_some()
+    }
+
+    /// The teammate this robot carries its map to: the one it goes to already, or the
+    /// nearest (Manhattan, then lowest index) that has not said it stopped and whose last
+    /// reported cell it has not yet gone to.
+    fn mule_target(&self) -> Option<(AgentId, Mate)> {
+        let dims = self.replica.map().dims();
+        let at = self.position();
+        let open = |&(j, m): &(AgentId, Mate)| {
+            j != self.me
+                && m.standing != Standing::Done
+                && self.end.visited & (1u64.checked_shl(j as u32).unwrap_or(0)) == 0
+        };
+        let aim = usize::from(self.end.aim);
+        self.roster
+            .get(aim)
+            .map(|&m| (aim, m))
+            .filter(open)
+            .or_else(|| {
+                self.roster
+                    .iter()
+                    .copied()
+                    .enumerate()
+                    .filter(open)
+                    .min_by_key(|&(j, m)| (dims.manhattan(at, m.pos), j))
+            })
+    }
+
+    /// One endgame turn (docs/decentralized.md §15): explore an unknown cell it can reach;
+    /// else carry its map to a teammate it believes behind; else leave a corridor or a
+    /// dead end's mouth; else park. Its reports are final ones once it has nothing of its
+    /// own left to explore.
+    fn endgame<W: World>(&mut self, world: &mut W) -> Result<Option<Report>, W::Error> {
+        let me = self.me;
+        let at = self.position();
+        let dims = self.replica.map().dims();
+        let unknown = |m: &KnownMapView, c: Cell| m.is_unknown(c);
+        // Turns for one aim (an unknown cell, a teammate, a clear cell) before it gives it
+        // up: twice the way across the maze.
+        let budget = u16::try_from(2 * (dims.rows() + dims.cols())).unwrap_or(u16::MAX);
+        if self.end.waits >= GIVE_UP_EXPLORING
+            || (self.end.aim == EXPLORE && self.end.turns >= budget)
+        {
+            // Blocked for long on its way to what it does not know: what it lacks is out of
+            // its reach while the robots in the way stay; it carries what it has instead.
+            self.end.gave_up = true;
+            self.end.waits = 0;
+        }
+        let mut plan = None;
+        if !self.end.gave_up {
+            plan = self
+                .replica
+                .endgame_step(me, Blocking::Agents, None, unknown)
+                .or_else(|| {
+                    self.replica
+                        .endgame_step(me, Blocking::NoAgents, None, unknown)
+                });
+            if plan.is_some() {
+                self.aim(EXPLORE);
+            }
+        }
+        let exploring = plan.is_some();
+        let mut near = false;
+        while plan.is_none() {
+            let Some((j, mate)) = self.mule_target() else {
+                break;
+            };
+            self.aim(j as u8);
+            let step = self
+                .replica
+                .endgame_step(me, Blocking::NoAgents, Some(mate.pos), |_, _| false);
+            near = dims.manhattan(at, mate.pos) <= 1;
+            if step.is_none()
+                || (near && self.end.waits >= MULE_WAIT)
+                || self.end.waits >= GIVE_UP
+                || self.end.turns >= budget
+            {
+                // Reached (or out of reach) and not found: the next one.
+                self.end.visited |= 1u64.checked_shl(j as u32).unwrap_or(0);
+                self.end.waits = 0;
+                continue;
+            }
+            plan = step;
+        }
+        if plan.is_none() && self.open_mate() && !is_clear(self.replica.map(), at) {
+            self.aim(PARK);
+            if self.end.turns < budget {
+                plan = self
+                    .replica
+                    .endgame_step(me, Blocking::Agents, None, |m, c| {
+                        is_clear(m, c) && !m.is_occupied(c)
+                    });
+            }
+        }
+        self.end.turns = self.end.turns.saturating_add(1);
+        let done = self.end.final_sent || !exploring;
+        let Some((step, goal)) = plan else {
+            // Nothing left to do: it parks, after one final report if it has sent none.
+            self.end.parked = true;
+            if !self.open_mate() {
+                self.phase = Phase::Silent;
+            }
+            if self.end.final_sent {
+                return Ok(None);
+            }
+            self.end.final_sent = true;
+            let report = self.report(at, Patch::EMPTY, true);
+            self.round += 1;
+            return Ok(Some(report));
+        };
+        self.end.parked = false;
+        let radius = usize::from(self.view_range()) + 1;
+        let before = Unknowns::around(self.replica.map(), at, radius);
+        let held = self.replica.map().is_occupied(step) || step == goal && near;
+        if held && self.end.waits % (MULE_WAIT + 1) < MULE_WAIT {
+            self.end.waits += 1;
+        } else {
+            let mut own = Own {
+                inner: world,
+                refused: None,
+                dims,
+            };
+            if let Err(e) = self.replica.drive_agent(&mut own, me, step) {
+                let Some(cell) = own.refused else {
+                    return Err(e);
+                };
+                self.stats.bumps += 1;
+                self.replica.mark_occupied(cell, true);
+                self.end.waits = self.end.waits.saturating_add(1);
+            } else {
+                self.end.waits = 0;
+            }
+        }
+        self.end.final_sent |= done;
+        let learned = before.learned(self.replica.map());
+        if !learned.is_empty() {
+            self.end.turns = 0;
+        }
+        let report = Report {
+            goal,
+            ..self.report(self.position(), learned, done)
+        };
+        self.round += 1;
+        Ok(Some(report))
     }
 
     fn report(&mut self, pos: Cell, learned: Patch, done: bool) -> Report {
@@ -757,9 +1065,11 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         self.replica.rounds() - u32::from(self.replica.in_round())
     }
 
-    /// True once the robot has sent its final report: it stays where it is for good.
+    /// True once the robot has nothing left to do: it has sent its final report and stays
+    /// where it is (for good, or, in its endgame, until a teammate it believes behind is
+    /// heard of; docs/decentralized.md §15).
     pub fn is_done(&self) -> bool {
-        self.phase == Phase::Silent
+        self.phase == Phase::Silent || (self.phase == Phase::Endgame && self.end.parked)
     }
 
     /// Why this robot's planner stopped, once it has.

@@ -4,10 +4,12 @@
 //! ([`Explorer::step_reported`]), cells, positions, goals and zones that happened elsewhere
 //! (docs/decentralized.md §4). Crate-private: only the robot opens this door.
 
-use crate::grid::{Cell, Terrain};
+use crate::grid::{Cell, Dir, Terrain};
+use crate::map::KnownMapView;
 use crate::methods::Method;
+use crate::methods::nf::nearest;
 use crate::patch::Patch;
-use crate::search::Width;
+use crate::search::{Blocking, PathRule, Width, first_step};
 use crate::sense::{AgentId, World, sense};
 
 use super::{Explorer, NoWorld, Step, Turn};
@@ -205,6 +207,58 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
     /// Marks or clears an agent on `cell` of the map (see [`place_agent`](Self::place_agent)).
     pub(crate) fn mark_occupied(&mut self, cell: Cell, occupied: bool) {
         self.team.map.set_occupied(cell, occupied);
+    }
+
+    /// A robot's endgame (docs/decentralized.md §15), once this replica has stopped: the
+    /// first step of `agent` toward the nearest cell that `accept` takes on the map (the
+    /// smallest in row-major order among the nearest), or toward `target` if given, on the
+    /// grid where `blocking` says whether agents block; `(step, goal)`, `None` if no such cell
+    /// is reachable or the agent stands on it.
+    pub(crate) fn endgame_step(
+        &mut self,
+        agent: AgentId,
+        blocking: Blocking,
+        target: Option<Cell>,
+        accept: impl Fn(&KnownMapView, Cell) -> bool,
+    ) -> Option<(Cell, Cell)> {
+        let at = *self.team.pos.get(agent)?;
+        let map: &KnownMapView = &self.team.map;
+        let mut bfs = self.bfs.view();
+        let goal = match target {
+            Some(t) => {
+                bfs.run(map, at, blocking, Some(t));
+                t
+            }
+            None => nearest(map, &mut bfs, at, blocking, |c| accept(map, c))?.first,
+        };
+        let step = first_step(&map.dims(), bfs.dist(), goal, PathRule::Snew)?;
+        Some((step, goal))
+    }
+
+    /// Agent `agent` drives to its neighbour `to` through `world` outside any turn (a
+    /// robot's endgame, after its replica has stopped) and senses there; a move the world
+    /// refuses is its error, and the agent stays.
+    pub(crate) fn drive_agent<W: World>(
+        &mut self,
+        world: &mut W,
+        agent: AgentId,
+        to: Cell,
+    ) -> Result<(), W::Error> {
+        let dims = self.team.dims();
+        let Some(&from) = self.team.pos.get(agent) else {
+            return Ok(());
+        };
+        let Some(dir) = Dir::between(&dims, from, to) else {
+            return Ok(());
+        };
+        world.drive(agent, from, dir)?;
+        self.team.map.set_occupied(from, false);
+        self.team.map.set_occupied(to, true);
+        if let Some(p) = self.team.pos.get_mut(agent) {
+            *p = to;
+        }
+        self.cost += 1;
+        sense(&mut self.team.map, world, agent, to, self.team.range)
     }
 
     /// Marks or clears an unknown `cell` of the map as presumed seen by a teammate

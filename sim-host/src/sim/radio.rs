@@ -475,7 +475,8 @@ impl<const C: usize> Run<'_, C> {
                 }
                 frames.clear();
                 let sent_before = nodes[i].link_stats();
-                acted[i] = nodes[i].act(&mut truth, &mut frames)?;
+                // A robot in its endgame moves with final reports (docs/decentralized.md §15).
+                acted[i] = nodes[i].act(&mut truth, &mut frames)? || truth.pos[i] != before[i];
                 planning += t.elapsed().as_secs_f64();
                 let sent = (sent_before, nodes[i].link_stats());
                 air.carry(&truth_grid, i, &frames, sent, nodes, &truth.pos, &dead)?;
