@@ -373,3 +373,38 @@ fn a_hardware_in_the_loop_run_refuses_the_oracle() {
         "{err}"
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// No run ends deadlocked (docs/decentralized.md §15): on random mazes, with ranges 1 to
+    /// 8 and up to 30% of frames lost, every run ends within its round limit with the union
+    /// complete and every robot's own map complete (generated mazes have no free cell out
+    /// of reach, `unreachable_left` 0), whatever each robot's planner stopped on.
+    #[test]
+    fn every_radio_run_ends_with_every_robot_knowing_the_map(
+        size in 7usize..=17,
+        p in prop::sample::select(vec![0.15, 0.5, 0.85]),
+        agents in 1usize..=8,
+        seed in any::<u64>(),
+        range in 1u32..=8,
+        loss in 0.0f64..=0.3,
+        zones in any::<bool>(),
+        nf in any::<bool>(),
+    ) {
+        let (maze, starts) = Maze::generate(size, p, agents, seed).unwrap();
+        let kind = if nf { MethodKind::Nf } else { MethodKind::CuNew };
+        let mut s = spec(kind, seed);
+        s.faults.loss = loss;
+        let comm = Comm { zones, ..Comm::range(Some(range)) };
+        let d = simulate_radio(&maze, &starts, &s, comm).unwrap();
+        let dims = mazeswarm_core::Dims::new(maze.rows, maze.cols).unwrap();
+        let limit = mazeswarm_core::Config::default_round_limit(dims);
+        prop_assert_eq!(d.run.unreachable_left, 0);
+        prop_assert_eq!(d.run.stopped, StopReason::Explored, "stops {:?}", d.comm.robot_stops);
+        prop_assert!(d.comm.rounds_simulated <= limit, "{} rounds", d.comm.rounds_simulated);
+        let all = d.comm.rounds_all_know;
+        prop_assert!(all.is_some_and(|a| a >= d.run.rounds), "all know {:?}, stops {:?}",
+            all, d.comm.robot_stops);
+    }
+}
