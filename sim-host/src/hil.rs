@@ -149,6 +149,11 @@ pub fn run_hil(
     let comm = match spec.planner {
         Planner::Team => Comm::PERFECT,
         Planner::Radio(c) => c,
+        Planner::P2 => {
+            return Err(HilError::Spawn(
+                "the robot firmware runs our planner, not the p2 model".into(),
+            ));
+        }
     };
     if !FIRMWARE_METHODS.contains(&spec.kind) {
         return Err(HilError::Spawn(format!(

@@ -250,12 +250,12 @@ mod tests {
             unreachable_left: 0,
             planning_s: None,
             exploration_time_s: None,
-            turns_90: 0,
-            turns_180: 0,
-            idle_rounds: 0,
-            radio_tx_bytes: 0,
-            radio_rx_bytes: 0,
-            energy_j: 0.0,
+            turns_90: Some(0),
+            turns_180: Some(0),
+            idle_rounds: Some(0),
+            radio_tx_bytes: Some(0),
+            radio_rx_bytes: Some(0),
+            energy_j: Some(0.0),
             rounds_lower_bound: None,
             cost_lower_bound: None,
             gap: None,
@@ -264,6 +264,8 @@ mod tests {
             comm_frames: 0,
             comm_cells: 0,
             frames_dropped: 0,
+            comm_cost: None,
+            comm_bytes_2bit: None,
         }
     }
 

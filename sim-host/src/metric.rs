@@ -120,7 +120,7 @@ impl Metric {
             Metric::Rounds => Some(f64::from(r.rounds)),
             Metric::Cost => Some(r.cost as f64),
             Metric::Efficiency => Some(r.efficiency),
-            Metric::EnergyJ => Some(r.energy_j),
+            Metric::EnergyJ => r.energy_j,
             Metric::ExplorationTimeS => r.exploration_time_s,
             Metric::PlanningS => r.planning_s,
             Metric::MapQuality => Some(r.map_quality),

@@ -37,6 +37,9 @@ use crate::sim::{Faults, Maze, Planner, Record, RunResult, RunSpec, SimError};
 #[serde(default, deny_unknown_fields)]
 #[non_exhaustive]
 pub struct RunSettings {
+    /// The model (`--model`; ours): our team or radio planner, or the follow-up paper's
+    /// (`p2`, docs/paper2.md §6).
+    pub model: Model,
     /// The method (`--method`; default cu_new).
     #[serde(with = "method_name")]
     pub method: MethodKind,
@@ -90,6 +93,7 @@ impl Default for RunSettings {
     fn default() -> Self {
         let p = Params::new();
         RunSettings {
+            model: Model::Ours,
             method: MethodKind::CuNew,
             size: 15,
             obstacle_prob: 0.85,
@@ -113,6 +117,79 @@ impl Default for RunSettings {
             energy: Prices::default(),
         }
     }
+}
+
+/// Which model a run uses (`--model`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    /// mazeswarm's own: the team planner, or the radio planner with a radio setting.
+    #[default]
+    Ours,
+    /// The follow-up paper's limited-communication model ([`Planner::P2`]).
+    P2,
+}
+
+impl Model {
+    /// `ours` or `p2`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Ours => "ours",
+            Model::P2 => "p2",
+        }
+    }
+}
+
+impl std::fmt::Display for Model {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Model {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Model, String> {
+        match s {
+            "ours" => Ok(Model::Ours),
+            "p2" => Ok(Model::P2),
+            _ => Err(format!("{s:?} is not a model (ours or p2)")),
+        }
+    }
+}
+
+/// The settings that mean nothing under `--model p2` (its published code has no faults, no
+/// radio of ours and no trace to price), or `None` if none is given. `radio` says whether a
+/// radio setting is given.
+pub fn refused_under_p2(
+    method: MethodKind,
+    radio: bool,
+    faults: bool,
+    hedac_field: HedacField,
+) -> Option<String> {
+    if !MethodKind::ALL.contains(&method) {
+        return Some(format!(
+            "--method {method} is not one of the paper's seven, which the p2 model runs"
+        ));
+    }
+    if radio {
+        return Some(
+            "--decentralized / --comm-range and the radio flags do not work with --model p2 (its broadcast range is the paper's, floor(max(rows, cols) / 4))".into(),
+        );
+    }
+    if faults {
+        return Some(
+            "--fail and --loss-prob do not work with --model p2 (its published code has no faults)"
+                .into(),
+        );
+    }
+    if hedac_field != HedacField::F64 {
+        return Some(
+            "--hedac-field does not work with --model p2 (its HEDAC is the published code's, f64)"
+                .into(),
+        );
+    }
+    None
 }
 
 /// A setting that cannot be run, with the flag it came from: one line, as the CLI prints it.
@@ -246,6 +323,9 @@ impl RunSettings {
 
     /// The planner on a `rows x cols` maze.
     pub fn planner(&self, rows: usize, cols: usize) -> Planner {
+        if self.model == Model::P2 {
+            return Planner::P2;
+        }
         if !self.is_radio() {
             return Planner::Team;
         }
@@ -275,6 +355,21 @@ impl RunSettings {
                 "--loss-prob {} is outside [0, 1]",
                 self.loss_prob
             )));
+        }
+        if self.model == Model::P2 {
+            let faults = !self.fail.is_empty() || self.loss_prob > 0.0;
+            if let Some(e) = refused_under_p2(m, self.is_radio(), faults, self.hedac_field) {
+                return Err(bad(e));
+            }
+            if self.method_seed != 0 {
+                return Err(bad("--method-seed does not work with --model p2 (its random source, the initial goals and cu_mnm's ties, is seeded from --seed, as a sweep seeds it)".into()));
+            }
+            if self.energy != Prices::default() {
+                return Err(bad(
+                    "--energy does not work with --model p2 (it records no trace, so no energy)"
+                        .into(),
+                ));
+            }
         }
         check_method_flags(m, self.zones, self.presume.unwrap_or_default())?;
         for (i, &(k, _)) in self.fail.iter().enumerate() {
@@ -316,7 +411,11 @@ impl RunSettings {
                 return Err(bad("--claim-expiry must be at least 1 round".into()));
             }
         }
-        let params = self.params();
+        let mut params = self.params();
+        if self.model == Model::P2 {
+            // The p2 model's own random source, from the maze's seed as a sweep seeds it.
+            params = params.with_seed(self.seed);
+        }
         params
             .validate()
             .map_err(|e| bad(format!("method parameters: {e}")))?;

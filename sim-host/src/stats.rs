@@ -1,7 +1,9 @@
 //! Statistics of a sweep: per-group summaries of every [`Metric`] with 95% confidence
-//! intervals, Copeland ranking (docs/model.md §8), and the paper's table to compare with.
-//! (The paired comparison with cu_new and the fault effects are computed where the report
-//! shows them, in [`report`](crate::report).)
+//! intervals, Copeland ranking (docs/model.md §8), the paper's table to compare with, and the
+//! paired statistics of two methods on the same mazes: [`paired`] (confidence interval and
+//! sign test) and [`paired_diff`] (mean difference, its standard error, z and the verdict
+//! better / tie / worse at 95%). The report's sections read them
+//! ([`report`](crate::report)).
 
 use std::path::{Path, PathBuf};
 
@@ -272,6 +274,164 @@ pub fn copeland_table(cfg: &SweepConfig, sum: &[SummaryRow]) -> Vec<CopelandRow>
     out
 }
 
+/// A paired comparison of one variant with the baseline on one metric, over a set of runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Paired {
+    /// Runs paired.
+    pub n: usize,
+    /// Mean of (variant - baseline).
+    pub mean_diff: f64,
+    /// 95% confidence interval of the mean difference.
+    pub ci95: (f64, f64),
+    /// Mean of (variant / baseline - 1), per run (baseline 0 runs left out).
+    pub mean_rel: f64,
+    /// Runs where the variant is lower (better), equal, higher.
+    pub wins: usize,
+    /// Ties.
+    pub ties: usize,
+    /// Losses.
+    pub losses: usize,
+    /// Two-sided sign-test p-value (normal approximation with continuity correction).
+    pub sign_p: f64,
+}
+
+/// Two-sided p-value of a sign test with `w` wins and `l` losses (ties dropped).
+pub fn sign_test(w: usize, l: usize) -> f64 {
+    let n = (w + l) as f64;
+    if n == 0.0 {
+        return 1.0;
+    }
+    let z = ((w as f64 - n / 2.0).abs() - 0.5).max(0.0) / (n.sqrt() / 2.0);
+    (2.0 * (1.0 - normal_cdf(z))).min(1.0)
+}
+
+/// The standard normal distribution function (Abramowitz and Stegun 7.1.26 for erf; error
+/// below 1.5e-7).
+pub fn normal_cdf(z: f64) -> f64 {
+    let x = z / std::f64::consts::SQRT_2;
+    let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
+    let y = 1.0
+        - (((((1.061_405_429 * t - 1.453_152_027) * t) + 1.421_413_741) * t - 0.284_496_736) * t
+            + 0.254_829_592)
+            * t
+            * (-x * x).exp();
+    let erf = if x >= 0.0 { y } else { -y };
+    0.5 * (1.0 + erf)
+}
+
+/// Pairs `(variant, baseline)` values.
+pub fn paired(pairs: &[(f64, f64)]) -> Paired {
+    let diffs: Vec<f64> = pairs.iter().map(|(v, b)| v - b).collect();
+    let s = Summary::of(&diffs);
+    let rel: Vec<f64> = pairs
+        .iter()
+        .filter(|(_, b)| *b > 0.0)
+        .map(|(v, b)| v / b - 1.0)
+        .collect();
+    let half = if s.count > 1 {
+        t95(s.count - 1) * s.sem
+    } else {
+        f64::NAN
+    };
+    let wins = diffs.iter().filter(|&&d| d < 0.0).count();
+    let losses = diffs.iter().filter(|&&d| d > 0.0).count();
+    Paired {
+        n: s.count,
+        mean_diff: s.mean,
+        ci95: (s.mean - half, s.mean + half),
+        mean_rel: Summary::of(&rel).mean,
+        wins,
+        ties: diffs.len() - wins - losses,
+        losses,
+        sign_p: sign_test(wins, losses),
+    }
+}
+
+/// The verdict of a paired comparison at 95%, where lower is better (rounds, cost,
+/// communication): the first of the pair is `Better` when its mean difference is below 0 by
+/// more than the 95% critical value times its standard error, `Worse` when above, else `Tie`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Significantly lower.
+    Better,
+    /// No significant difference (or fewer than two pairs).
+    Tie,
+    /// Significantly higher.
+    Worse,
+}
+
+impl Verdict {
+    /// `better`, `tie` or `worse`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Better => "better",
+            Verdict::Tie => "tie",
+            Verdict::Worse => "worse",
+        }
+    }
+}
+
+/// The paired difference of `(a, b)` values, `a - b`, on the same mazes and starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairedDiff {
+    /// Pairs.
+    pub n: usize,
+    /// Mean of `a - b`.
+    pub mean: f64,
+    /// Its standard error: the sample standard deviation of the differences (n - 1) over
+    /// `sqrt(n)`.
+    pub sem: f64,
+    /// `mean / sem` (0 when every difference is 0, infinite when all are equal and not 0;
+    /// NaN with fewer than two pairs).
+    pub z: f64,
+    /// Two-sided p-value of `z` under the normal approximation (NaN with fewer than two
+    /// pairs).
+    pub p: f64,
+    /// `Better` / `Tie` / `Worse` at 95%: `|z|` against Student's 0.975 quantile for `n - 1`
+    /// degrees of freedom (1.96 for large `n`, where the normal approximation holds).
+    pub verdict: Verdict,
+}
+
+/// The paired difference of `pairs`, `a - b` for each `(a, b)`, with its verdict at 95%.
+pub fn paired_diff(pairs: &[(f64, f64)]) -> PairedDiff {
+    let diffs: Vec<f64> = pairs.iter().map(|(a, b)| a - b).collect();
+    let s = Summary::of(&diffs);
+    if s.count < 2 {
+        return PairedDiff {
+            n: s.count,
+            mean: s.mean,
+            sem: f64::NAN,
+            z: f64::NAN,
+            p: f64::NAN,
+            verdict: Verdict::Tie,
+        };
+    }
+    let z = if s.sem > 0.0 {
+        s.mean / s.sem
+    } else if s.mean == 0.0 {
+        0.0
+    } else {
+        s.mean.signum() * f64::INFINITY
+    };
+    let p = (2.0 * (1.0 - normal_cdf(z.abs()))).clamp(0.0, 1.0);
+    let crit = t95(s.count - 1);
+    let verdict = if z < -crit {
+        Verdict::Better
+    } else if z > crit {
+        Verdict::Worse
+    } else {
+        Verdict::Tie
+    };
+    PairedDiff {
+        n: s.count,
+        mean: s.mean,
+        sem: s.sem,
+        z,
+        p,
+        verdict,
+    }
+}
+
 /// One row of the paper's `paper-15x15.csv`.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 pub struct PaperRow {
@@ -402,6 +562,64 @@ impl PaperRow {
 mod tests {
     use super::*;
     use mazeswarm_core::MethodKind;
+
+    #[test]
+    fn sign_test_and_pairs() {
+        // 60 wins and 40 losses: z = (10 - 0.5) / 5 = 1.9, p about 0.0574.
+        assert!((sign_test(60, 40) - 0.0574).abs() < 1e-3);
+        assert_eq!(sign_test(0, 0), 1.0);
+        assert!(sign_test(50, 50) > 0.9);
+        let p = paired(&[(9.0, 10.0), (8.0, 10.0), (10.0, 10.0), (12.0, 10.0)]);
+        assert_eq!((p.n, p.wins, p.ties, p.losses), (4, 2, 1, 1));
+        assert!((p.mean_diff - (-0.25)).abs() < 1e-12);
+        assert!((p.mean_rel - (-0.025)).abs() < 1e-12);
+        assert!(p.ci95.0 < p.mean_diff && p.mean_diff < p.ci95.1);
+    }
+
+    #[test]
+    fn paired_differences_on_hand_computed_values() {
+        // Differences 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 (a = b + d): mean 5.5, sample variance
+        // 82.5 / 9 = 9.1667, sd 3.02765, SE 0.957427, z 5.74456; t95(9) = 2.262: worse.
+        let pairs: Vec<(f64, f64)> = (1..=10).map(|d| (100.0 + f64::from(d), 100.0)).collect();
+        let d = paired_diff(&pairs);
+        assert_eq!(d.n, 10);
+        assert!((d.mean - 5.5).abs() < 1e-12);
+        assert!((d.sem - 0.957_427).abs() < 1e-6, "{}", d.sem);
+        assert!((d.z - 5.744_563).abs() < 1e-5, "{}", d.z);
+        assert!(d.p < 1e-7, "{}", d.p);
+        assert_eq!(d.verdict, Verdict::Worse);
+        // The pairs the other way round: the same size, lower, better.
+        let swapped: Vec<(f64, f64)> = pairs.iter().map(|&(a, b)| (b, a)).collect();
+        let s = paired_diff(&swapped);
+        assert!((s.mean + 5.5).abs() < 1e-12 && (s.z + d.z).abs() < 1e-12);
+        assert_eq!(s.verdict, Verdict::Better);
+        // Differences -1, 1, -1, 1, 2: mean 0.4, variance (1.96 * 2 + 0.36 * 2 + 2.56) / 4
+        // = 1.8, SE sqrt(1.8 / 5) = 0.6, z 0.6667, p = 2 (1 - Phi(0.6667)) = 0.50499; tie.
+        let d = paired_diff(&[(0.0, 1.0), (1.0, 0.0), (2.0, 3.0), (4.0, 3.0), (5.0, 3.0)]);
+        assert!((d.mean - 0.4).abs() < 1e-12);
+        assert!((d.sem - 0.6).abs() < 1e-12, "{}", d.sem);
+        assert!((d.z - 2.0 / 3.0).abs() < 1e-12);
+        assert!((d.p - 0.504_985).abs() < 1e-5, "{}", d.p);
+        assert_eq!(d.verdict, Verdict::Tie);
+        // All differences equal and not 0: infinitely significant; all 0: a tie.
+        let d = paired_diff(&[(3.0, 1.0), (4.0, 2.0), (5.0, 3.0)]);
+        assert_eq!((d.mean, d.sem, d.verdict), (2.0, 0.0, Verdict::Worse));
+        assert!(d.z.is_infinite() && d.p == 0.0);
+        let d = paired_diff(&[(1.0, 1.0), (2.0, 2.0)]);
+        assert_eq!((d.z, d.verdict), (0.0, Verdict::Tie));
+        // Fewer than two pairs: no verdict but a tie, and no z.
+        let d = paired_diff(&[(5.0, 1.0)]);
+        assert_eq!((d.n, d.verdict), (1, Verdict::Tie));
+        assert!(d.z.is_nan() && d.sem.is_nan());
+        assert_eq!(paired_diff(&[]).n, 0);
+    }
+
+    #[test]
+    fn the_normal_distribution_function() {
+        assert!((normal_cdf(0.0) - 0.5).abs() < 1e-7);
+        assert!((normal_cdf(1.959_964) - 0.975).abs() < 1e-6);
+        assert!((normal_cdf(-1.0) - 0.158_655).abs() < 1e-6);
+    }
 
     #[test]
     fn summary_and_interval() {

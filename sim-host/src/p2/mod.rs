@@ -130,6 +130,16 @@ pub struct P2Result {
     pub comm_pairs: u64,
     /// Coverage of the union of the maps at the stop.
     pub coverage: f64,
+    /// Known interior cells of the union whose value matches the truth / interior cells.
+    pub map_quality: f64,
+    /// The published code's map quality of the union: 1 - (cells where "known free" and
+    /// "truly free" disagree) / all cells (docs/metrics.md §1).
+    pub published_map_quality: f64,
+    /// Interior cells no robot knows at the stop.
+    pub unknown_left: usize,
+    /// Of those, the cells no robot can reach from where it stands through cells the union
+    /// does not know as walls (walls block, robots do not).
+    pub unreachable_left: usize,
     /// Why the run stopped.
     pub stopped: P2Stop,
 }
@@ -242,6 +252,7 @@ pub fn simulate(
         limit,
         &mut rng,
     );
+    let end = End::of(&team, dims);
     let len = dims.len() as u64;
     Ok(P2Result {
         model: "p2",
@@ -256,6 +267,85 @@ pub fn simulate(
         comm_bytes_2bit: t.pairs * 2 * len.div_ceil(4),
         comm_pairs: t.pairs,
         coverage: obs.coverage(),
+        map_quality: end.matching as f64 / dims.interior().max(1) as f64,
+        published_map_quality: 1.0 - end.published_wrong as f64 / dims.len().max(1) as f64,
+        unknown_left: end.unknown,
+        unreachable_left: end.unreachable,
         stopped: t.stopped,
     })
+}
+
+/// What the union of the robots' maps holds at the stop, against the truth: the figures of
+/// docs/metrics.md §1 for a p2 run (read after the run, by no robot).
+struct End {
+    /// Known interior cells whose value matches the truth.
+    matching: usize,
+    /// Cells, ring included, where "known free" and "truly free" disagree.
+    published_wrong: usize,
+    /// Interior cells no robot knows.
+    unknown: usize,
+    /// Of those, the cells no robot can reach through cells not known as walls.
+    unreachable: usize,
+}
+
+impl End {
+    fn of(team: &team::Team, dims: grid::Dims) -> End {
+        let len = dims.len();
+        // The union: a cell is known if some robot knows it; a wall if some robot saw one.
+        let mut known = vec![false; len];
+        let mut wall = vec![false; len];
+        for k in 0..team.n() {
+            for (x, &v) in team.map(k).iter().enumerate() {
+                if v != grid::UNKNOWN {
+                    known[x] = true;
+                    wall[x] |= v == grid::WALL;
+                }
+            }
+        }
+        let truly_free = |x: usize| team.truth.get(x) == Some(&true);
+        let mut end = End {
+            matching: 0,
+            published_wrong: 0,
+            unknown: 0,
+            unreachable: 0,
+        };
+        for x in 0..len {
+            if (known[x] && !wall[x]) != truly_free(x) {
+                end.published_wrong += 1;
+            }
+            if dims.on_ring(x) {
+                continue;
+            }
+            if !known[x] {
+                end.unknown += 1;
+            } else if wall[x] != truly_free(x) {
+                end.matching += 1;
+            }
+        }
+        if end.unknown > 0 {
+            // Breadth-first from every robot through cells not known as walls.
+            let mut seen = vec![false; len];
+            let mut queue: std::collections::VecDeque<usize> = team.pos.iter().copied().collect();
+            for &p in &team.pos {
+                if let Some(s) = seen.get_mut(p) {
+                    *s = true;
+                }
+            }
+            while let Some(x) = queue.pop_front() {
+                for d in [grid::N, grid::S, grid::W, grid::E] {
+                    if let Some(y) = dims.offset(x, d, 1)
+                        && !wall[y]
+                        && !seen[y]
+                    {
+                        seen[y] = true;
+                        queue.push_back(y);
+                    }
+                }
+            }
+            end.unreachable = (0..len)
+                .filter(|&x| !dims.on_ring(x) && !known[x] && !seen[x])
+                .count();
+        }
+        end
+    }
 }

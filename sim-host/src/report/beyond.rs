@@ -9,80 +9,10 @@ use std::path::Path;
 use mazeswarm_core::MethodKind;
 
 use crate::plot;
-use crate::stats::{Summary, SummaryRow, find, t95};
+use crate::stats::{SummaryRow, find};
 use crate::sweep::{Group, RunRow, SweepConfig, Variant};
 
-/// A paired comparison of one variant with the baseline on one metric, over a set of runs.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Paired {
-    /// Runs paired.
-    pub n: usize,
-    /// Mean of (variant - baseline).
-    pub mean_diff: f64,
-    /// 95% confidence interval of the mean difference.
-    pub ci95: (f64, f64),
-    /// Mean of (variant / baseline - 1), per run (baseline 0 runs left out).
-    pub mean_rel: f64,
-    /// Runs where the variant is lower (better), equal, higher.
-    pub wins: usize,
-    /// Ties.
-    pub ties: usize,
-    /// Losses.
-    pub losses: usize,
-    /// Two-sided sign-test p-value (normal approximation with continuity correction).
-    pub sign_p: f64,
-}
-
-/// Two-sided p-value of a sign test with `w` wins and `l` losses (ties dropped).
-pub fn sign_test(w: usize, l: usize) -> f64 {
-    let n = (w + l) as f64;
-    if n == 0.0 {
-        return 1.0;
-    }
-    let z = ((w as f64 - n / 2.0).abs() - 0.5).max(0.0) / (n.sqrt() / 2.0);
-    (2.0 * (1.0 - normal_cdf(z))).min(1.0)
-}
-
-fn normal_cdf(z: f64) -> f64 {
-    // Abramowitz and Stegun 7.1.26 for erf.
-    let x = z / std::f64::consts::SQRT_2;
-    let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
-    let y = 1.0
-        - (((((1.061_405_429 * t - 1.453_152_027) * t) + 1.421_413_741) * t - 0.284_496_736) * t
-            + 0.254_829_592)
-            * t
-            * (-x * x).exp();
-    let erf = if x >= 0.0 { y } else { -y };
-    0.5 * (1.0 + erf)
-}
-
-/// Pairs `(variant, baseline)` values.
-pub fn paired(pairs: &[(f64, f64)]) -> Paired {
-    let diffs: Vec<f64> = pairs.iter().map(|(v, b)| v - b).collect();
-    let s = Summary::of(&diffs);
-    let rel: Vec<f64> = pairs
-        .iter()
-        .filter(|(_, b)| *b > 0.0)
-        .map(|(v, b)| v / b - 1.0)
-        .collect();
-    let half = if s.count > 1 {
-        t95(s.count - 1) * s.sem
-    } else {
-        f64::NAN
-    };
-    let wins = diffs.iter().filter(|&&d| d < 0.0).count();
-    let losses = diffs.iter().filter(|&&d| d > 0.0).count();
-    Paired {
-        n: s.count,
-        mean_diff: s.mean,
-        ci95: (s.mean - half, s.mean + half),
-        mean_rel: Summary::of(&rel).mean,
-        wins,
-        ties: diffs.len() - wins - losses,
-        losses,
-        sign_p: sign_test(wins, losses),
-    }
-}
+pub use crate::stats::{Paired, paired, sign_test};
 
 type Key = (usize, u64, usize, u32);
 
@@ -269,22 +199,4 @@ pub fn section(
         }
     }
     Ok(Some(md))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sign_test_and_pairs() {
-        // 60 wins and 40 losses: z = (10 - 0.5) / 5 = 1.9, p about 0.0574.
-        assert!((sign_test(60, 40) - 0.0574).abs() < 1e-3);
-        assert_eq!(sign_test(0, 0), 1.0);
-        assert!(sign_test(50, 50) > 0.9);
-        let p = paired(&[(9.0, 10.0), (8.0, 10.0), (10.0, 10.0), (12.0, 10.0)]);
-        assert_eq!((p.n, p.wins, p.ties, p.losses), (4, 2, 1, 1));
-        assert!((p.mean_diff - (-0.25)).abs() < 1e-12);
-        assert!((p.mean_rel - (-0.025)).abs() < 1e-12);
-        assert!(p.ci95.0 < p.mean_diff && p.mean_diff < p.ci95.1);
-    }
 }

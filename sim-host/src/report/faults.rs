@@ -41,7 +41,8 @@ pub fn fault_effects(cfg: &SweepConfig, rows: &[RunRow]) -> Vec<FaultEffect> {
         .filter(|r| r.fault.is_none())
         .map(|r| (r.key(), (r.rounds, r.cost)))
         .collect();
-    for &condition in cfg.conditions().iter().skip(1) {
+    // The p2 model is another model, not a fault: its section is the paired comparison.
+    for &condition in cfg.conditions().iter().skip(1).filter(|c| !c.p2) {
         for group in cfg.groups() {
             for variant in &cfg.variants {
                 let (mut n, mut done, mut rf, mut rb, mut cf, mut cb) =
@@ -93,6 +94,7 @@ pub fn draw(
                 .conditions()
                 .iter()
                 .skip(1)
+                .filter(|c| !c.p2)
                 .map(|f| {
                     let lines = cfg
                         .variants
@@ -149,7 +151,7 @@ pub fn section(md: &mut String, cfg: &SweepConfig, effects: &[FaultEffect], figs
          ending explored), then mean rounds and mean cost as multiples of the fault-free runs' on \
          the same scenarios.\n"
     );
-    for f in cfg.conditions().iter().skip(1) {
+    for f in cfg.conditions().iter().skip(1).filter(|c| !c.p2) {
         let name = f.label();
         for &size in &cfg.sizes {
             for &p in &cfg.obstacle_probs {

@@ -5,12 +5,15 @@
 //! - [`tables`]: the Markdown of `report.md` (setup, summaries, Copeland, the paper, paired);
 //! - [`figures`]: the metric, Copeland and lambda figures;
 //! - [`faults`]: the fault effects, computed once for their table and their figure;
-//! - [`comm`]: the decentralized conditions and the comparison with the follow-up paper.
+//! - [`comm`]: the decentralized conditions and the comparison with the follow-up paper;
+//! - [`p2`]: the follow-up paper's model on the same mazes: against its table, and our radio
+//!   planners against it, paired.
 
 pub mod beyond;
 pub mod comm;
 pub mod faults;
 pub mod figures;
+pub mod p2;
 pub mod tables;
 
 use std::path::Path;
@@ -142,6 +145,9 @@ fn draw_and_write(
     if let Some(section) = comm::section(plots, cfg, rows)? {
         md.push_str(&section);
         md.push_str(&unread_notes(cfg));
+    }
+    if let Some(section) = p2::section(cfg, rows) {
+        md.push_str(&section);
     }
     if let Some(section) = crate::lambda::section(plots, cfg, rows)? {
         md.push_str(&section);

@@ -3,8 +3,9 @@
 //! communication), optionally shown round by round. Every run, whichever its planner, goes
 //! through [`simulate`].
 //!
-//! - [`Planner`]: the team planner (one plan for the whole team, the published model) or the
-//!   radio planner (every robot its own planner and map, reports over a radio, [`radio`]);
+//! - [`Planner`]: the team planner (one plan for the whole team, the published model), the
+//!   radio planner (every robot its own planner and map, reports over a radio, [`radio`]), or
+//!   the follow-up paper's model ([`crate::p2`], `--model p2`);
 //! - `team`: the round loop of a team run;
 //! - [`radio`]: the round loop of a radio run, the host being the world and the air;
 //! - [`view`]: the per-round hook, the state as data, the map as text.
@@ -35,15 +36,26 @@ pub enum Planner {
     /// Every robot its own planner and map; robots hear each other's reports over a radio
     /// (docs/decentralized.md). With [`Comm::PERFECT`] a run decides exactly as the team's.
     Radio(Comm),
+    /// The follow-up paper's limited-communication model as its published code runs it
+    /// ([`crate::p2`], docs/paper2.md §6: own maps, a counted broadcast after every move
+    /// within `floor(max(rows, cols) / 4)`, Voronoi regions, a central observer): `--model
+    /// p2`. Its random source (the initial goals, cu_mnm's ties) is seeded from the spec's
+    /// `params.seed`; it takes no faults and records no trace.
+    P2,
 }
 
 impl Planner {
     /// The radio of a radio run.
     pub fn comm(&self) -> Option<&Comm> {
         match self {
-            Planner::Team => None,
+            Planner::Team | Planner::P2 => None,
             Planner::Radio(c) => Some(c),
         }
+    }
+
+    /// True for the follow-up paper's model.
+    pub fn is_p2(&self) -> bool {
+        *self == Planner::P2
     }
 }
 
@@ -193,8 +205,10 @@ impl std::fmt::Debug for Record<'_> {
     }
 }
 
-/// One run's result.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// One run's result. In JSON (its `Serialize`) every field in order, a radio run's `comm`
+/// and a p2 run's `p2` flattened after the others; a p2 run leaves out what its model does
+/// not measure: `trace_checksum`, the energy's units and `energy_j` (docs/metrics.md §3).
+#[derive(Clone, Debug, PartialEq)]
 pub struct RunResult {
     /// Method name.
     pub method: &'static str,
@@ -204,7 +218,6 @@ pub struct RunResult {
     pub cost: u64,
     /// Why the run ended (`explored`, `stuck`, `stalled`, `round_limit`, `no_progress` or
     /// `unreachable` in JSON).
-    #[serde(with = "StopReasonDef")]
     pub stopped: StopReason,
     /// Known interior / interior cells.
     pub coverage: f64,
@@ -231,7 +244,6 @@ pub struct RunResult {
     /// Checksum of the whole trace (core's `TraceHash`), as the firmware reports it.
     pub trace_checksum: String,
     /// What the robots did: the units of the energy figure.
-    #[serde(flatten)]
     pub activity: Activity,
     /// The energy of `activity` under the default model (`EnergyModel::TURTLEBOT3_BURGER`;
     /// [`RunResult::priced`] re-prices it), joules.
@@ -244,15 +256,105 @@ pub struct RunResult {
     /// `rounds / rounds_lower_bound` of a run that explored its maze.
     pub gap: Option<f64>,
     /// `trace[r]` = positions after round `r + 1`.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub trace: Option<Vec<Vec<[usize; 2]>>>,
     /// `goals[0]` = initial goals, `goals[r]` = goals after round `r`.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub goals: Option<Vec<Vec<[usize; 2]>>>,
     /// A radio run's communication and the rest of its simulation (`None` on the team
     /// planner); in JSON its fields follow the others.
-    #[serde(flatten)]
     pub comm: Option<CommStats>,
+    /// A p2 run's counts, as the published code counts them (`None` on our planners); in
+    /// JSON its fields follow the others. On a p2 run `trace_checksum` is empty, `activity`
+    /// holds only its moves and `energy_j` is not priced: the p2 model records no trace.
+    pub p2: Option<P2Stats>,
+}
+
+/// What a p2 run adds to a [`RunResult`] (its `p2`): the follow-up paper's counts.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct P2Stats {
+    /// `p2`.
+    pub model: &'static str,
+    /// The broadcast range, Manhattan: `floor(max(rows, cols) / 4)`.
+    pub broadcast_range: usize,
+    /// The published count: `2 x rows x cols` cells per ordered pair of robots in range per
+    /// broadcast (after every move, and once before round 1).
+    pub comm_cost: u64,
+    /// The same exchanges priced at 2 bits a cell: `2 x ceil(rows x cols / 4)` bytes per
+    /// ordered pair.
+    pub comm_bytes_2bit: u64,
+    /// Ordered pairs that exchanged, over the run.
+    pub comm_pairs: u64,
+}
+
+/// The JSON of a [`RunResult`]: its fields in order, without those a p2 run does not measure.
+#[derive(Serialize)]
+struct ResultJson<'a> {
+    method: &'a str,
+    rounds: u32,
+    cost: u64,
+    #[serde(serialize_with = "StopReasonDef::serialize")]
+    stopped: StopReason,
+    coverage: f64,
+    efficiency: f64,
+    published_efficiency: f64,
+    map_quality: f64,
+    published_map_quality: f64,
+    planning_s: f64,
+    exploration_time_s: f64,
+    unknown_left: usize,
+    unreachable_left: usize,
+    messages_delayed: u64,
+    cycles_broken: u32,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    trace_checksum: Option<&'a str>,
+    #[serde(flatten)]
+    activity: Option<&'a Activity>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    energy_j: Option<f64>,
+    rounds_lower_bound: Option<u32>,
+    cost_lower_bound: Option<u64>,
+    gap: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    trace: Option<&'a Vec<Vec<[usize; 2]>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    goals: Option<&'a Vec<Vec<[usize; 2]>>>,
+    #[serde(flatten)]
+    comm: Option<&'a CommStats>,
+    #[serde(flatten)]
+    p2: Option<&'a P2Stats>,
+}
+
+impl Serialize for RunResult {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let ours = self.p2.is_none();
+        ResultJson {
+            method: self.method,
+            rounds: self.rounds,
+            cost: self.cost,
+            stopped: self.stopped,
+            coverage: self.coverage,
+            efficiency: self.efficiency,
+            published_efficiency: self.published_efficiency,
+            map_quality: self.map_quality,
+            published_map_quality: self.published_map_quality,
+            planning_s: self.planning_s,
+            exploration_time_s: self.exploration_time_s,
+            unknown_left: self.unknown_left,
+            unreachable_left: self.unreachable_left,
+            messages_delayed: self.messages_delayed,
+            cycles_broken: self.cycles_broken,
+            trace_checksum: ours.then_some(self.trace_checksum.as_str()),
+            activity: ours.then_some(&self.activity),
+            energy_j: ours.then_some(self.energy_j),
+            rounds_lower_bound: self.rounds_lower_bound,
+            cost_lower_bound: self.cost_lower_bound,
+            gap: self.gap,
+            trace: self.trace.as_ref(),
+            goals: self.goals.as_ref(),
+            comm: self.comm.as_ref(),
+            p2: self.p2.as_ref(),
+        }
+        .serialize(s)
+    }
 }
 
 impl RunResult {
@@ -265,10 +367,23 @@ impl RunResult {
         self
     }
 
-    /// The result with its energy priced by `model`.
+    /// The result with its energy priced by `model` (a p2 run's is not measured).
     pub fn priced(mut self, model: &EnergyModel) -> Self {
-        self.energy_j = model.joules(&self.activity);
+        if self.p2.is_none() {
+            self.energy_j = model.joules(&self.activity);
+        }
         self
+    }
+
+    /// What the robots did, the units of the energy figure: `None` on a p2 run, whose model
+    /// records no trace.
+    pub fn measured_activity(&self) -> Option<&Activity> {
+        self.p2.is_none().then_some(&self.activity)
+    }
+
+    /// The energy, joules: `None` on a p2 run.
+    pub fn measured_energy_j(&self) -> Option<f64> {
+        self.p2.is_none().then_some(self.energy_j)
     }
 }
 
@@ -281,6 +396,8 @@ pub enum SimError {
     Thread(String),
     /// The radio of a decentralized run could not be set up or could not send.
     Radio(String),
+    /// A p2 run (`Planner::P2`) that cannot start, or a setting it does not take.
+    P2(String),
 }
 
 impl std::fmt::Display for SimError {
@@ -289,6 +406,7 @@ impl std::fmt::Display for SimError {
             SimError::Setup(e) => e.fmt(f),
             SimError::Thread(e) => write!(f, "cannot start a thread for a large planner: {e}"),
             SimError::Radio(e) => write!(f, "radio: {e}"),
+            SimError::P2(e) => write!(f, "--model p2: {e}"),
         }
     }
 }
@@ -316,15 +434,93 @@ pub fn simulate(
     record: Record<'_>,
 ) -> Result<RunResult, SimError> {
     let tier = Tier::of(maze.rows, maze.cols, starts.len())?;
+    if spec.planner.is_p2() {
+        return simulate_p2(maze, starts, spec, &record);
+    }
     let go = || match spec.planner {
         Planner::Team => team::simulate_in(tier, maze, starts, spec, record),
         Planner::Radio(comm) => radio::simulate_in(tier, maze, starts, spec, record, comm),
+        Planner::P2 => simulate_p2(maze, starts, spec, &Record::default()),
     };
     match tier.planner_stack() {
         None => go(),
         // Build the planners of the larger tiers on a thread with room for them.
         Some(bytes) => on_big_stack(bytes, go).map_err(|e| SimError::Thread(e.to_string()))?,
     }
+}
+
+/// A run of `spec` under the follow-up paper's model ([`crate::p2`]), as a [`RunResult`].
+fn simulate_p2(
+    maze: &Maze,
+    starts: &[(usize, usize)],
+    spec: &RunSpec,
+    record: &Record<'_>,
+) -> Result<RunResult, SimError> {
+    let refuse = |what: &str| Err(SimError::P2(format!("the p2 model takes no {what}")));
+    if !spec.faults.is_none() {
+        return refuse("faults (its published code has none)");
+    }
+    if record.on_round.is_some() || record.view_of.is_some() {
+        return refuse("round-by-round view (it records no trace)");
+    }
+    if spec.params.hedac_field != mazeswarm_core::methods::HedacField::F64 {
+        return refuse("HEDAC field type but f64 (the published code's)");
+    }
+    let p = crate::p2::P2Spec {
+        view_range: spec.view_range,
+        lambda: spec.params.lambda,
+        hedac_alpha: spec.params.hedac_alpha,
+        hedac_iterations: spec.params.hedac_iterations,
+        round_limit: spec.round_limit,
+        ..crate::p2::P2Spec::new(spec.kind, spec.params.seed)
+    };
+    let t0 = std::time::Instant::now();
+    let r = crate::p2::simulate(maze, starts, &p).map_err(|e| SimError::P2(e.to_string()))?;
+    let planning = t0.elapsed().as_secs_f64();
+    let interior = (r.rows.saturating_sub(2) * r.cols.saturating_sub(2)) as f64;
+    let known = interior - r.unknown_left as f64;
+    let stopped = match r.stopped {
+        crate::p2::P2Stop::Complete => StopReason::Explored,
+        crate::p2::P2Stop::Stuck => StopReason::Stuck,
+        crate::p2::P2Stop::Stalled => StopReason::Stalled,
+        crate::p2::P2Stop::RoundLimit => StopReason::RoundLimit,
+    };
+    Ok(RunResult {
+        method: r.method,
+        rounds: r.rounds,
+        cost: r.cost,
+        stopped,
+        coverage: r.coverage,
+        efficiency: known / r.cost.max(1) as f64,
+        published_efficiency: interior / r.cost.max(1) as f64,
+        map_quality: r.map_quality,
+        published_map_quality: r.published_map_quality,
+        planning_s: planning,
+        exploration_time_s: mazeswarm_core::metrics::exploration_time(planning, r.agents, r.rounds),
+        unknown_left: r.unknown_left,
+        unreachable_left: r.unreachable_left,
+        messages_delayed: 0,
+        cycles_broken: 0,
+        trace_checksum: String::new(),
+        activity: Activity {
+            moves: r.cost,
+            ..Activity::default()
+        },
+        energy_j: 0.0,
+        rounds_lower_bound: None,
+        cost_lower_bound: None,
+        gap: None,
+        trace: None,
+        goals: None,
+        comm: None,
+        p2: Some(P2Stats {
+            model: "p2",
+            broadcast_range: r.range,
+            comm_cost: r.comm_cost,
+            comm_bytes_2bit: r.comm_bytes_2bit,
+            comm_pairs: r.comm_pairs,
+        }),
+    })
 }
 
 /// Runs a scenario on `planner` with its trace and its lower bound.

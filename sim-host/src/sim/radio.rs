@@ -612,6 +612,7 @@ impl<const C: usize> Run<'_, C> {
             cost_lower_bound: None,
             gap: None,
             comm: None,
+            p2: None,
         };
         run.comm = Some(CommStats {
             comm_range: self.comm.range,

@@ -198,5 +198,6 @@ fn drive<const C: usize, const A: usize, M: Method<A>>(
         trace,
         goals,
         comm: None,
+        p2: None,
     })
 }

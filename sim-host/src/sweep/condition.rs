@@ -19,17 +19,32 @@ pub struct Condition {
     /// `--comm-ranges`); `None`: the team planner.
     #[serde(default)]
     pub range: Option<CommRange>,
+    /// Run the follow-up paper's model instead of ours ([`Planner::P2`], `sweep --model p2`
+    /// and `--preset paper2`): no fault, no range. Its label is `p2`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub p2: bool,
 }
 
 impl Condition {
     /// True when nothing is injected and the team planner runs.
     pub fn is_none(&self) -> bool {
-        self.fail.is_none() && self.loss == 0.0 && self.range.is_none()
+        self.fail.is_none() && self.loss == 0.0 && self.range.is_none() && !self.p2
     }
 
-    /// `none`, `fail0@10`, `loss0.2`, `range3`, `rangequarter+loss0.1` or
-    /// `fail0@10+loss0.2`: the name used in tables.
+    /// The follow-up paper's model on the same mazes and starts (label `p2`).
+    pub const P2: Condition = Condition {
+        fail: None,
+        loss: 0.0,
+        range: None,
+        p2: true,
+    };
+
+    /// `none`, `fail0@10`, `loss0.2`, `range3`, `rangequarter+loss0.1`, `fail0@10+loss0.2`
+    /// or `p2`: the name used in tables.
     pub fn label(&self) -> String {
+        if self.p2 {
+            return "p2".to_owned();
+        }
         let mut parts = Vec::new();
         if let Some(r) = self.range {
             parts.push(format!("range{}", r.label()));
@@ -56,6 +71,9 @@ impl std::str::FromStr for Condition {
         let mut f = Condition::default();
         if s == "none" {
             return Ok(f);
+        }
+        if s == "p2" {
+            return Ok(Condition::P2);
         }
         let bad =
             || format!("{s:?} is not a fault setting (none, fail0@10, loss0.2, range3, rangeinf)");
@@ -106,6 +124,9 @@ impl Condition {
     /// The planner of a run in this condition on a `rows x cols` maze: the team planner, or
     /// with a range the radio planner on `radio` (its range set from this condition's).
     pub fn planner(&self, radio: Comm, rows: usize, cols: usize) -> Planner {
+        if self.p2 {
+            return Planner::P2;
+        }
         match self.range {
             None => Planner::Team,
             Some(r) => Planner::Radio(Comm {
@@ -136,7 +157,9 @@ mod tests {
                 fail: Some((3, 7)),
                 loss: 0.05,
                 range: None,
+                p2: false,
             },
+            Condition::P2,
             Condition {
                 range: Some(CommRange::Quarter),
                 ..Condition::default()
@@ -156,6 +179,8 @@ mod tests {
         assert!("fail0".parse::<Condition>().is_err());
         assert!("lost0.2".parse::<Condition>().is_err());
         assert!("range-3".parse::<Condition>().is_err());
+        assert!("p2+loss0.1".parse::<Condition>().is_err());
+        assert!(!Condition::P2.is_none());
         assert_eq!(
             Condition {
                 loss: 0.1,

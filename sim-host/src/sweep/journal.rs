@@ -211,12 +211,12 @@ mod tests {
             unreachable_left: 0,
             planning_s: None,
             exploration_time_s: Some(1e-7),
-            turns_90: 3,
-            turns_180: 1,
-            idle_rounds: 2,
-            radio_tx_bytes: 10,
-            radio_rx_bytes: 20,
-            energy_j: 123.456_789_012_345_67,
+            turns_90: Some(3),
+            turns_180: Some(1),
+            idle_rounds: Some(2),
+            radio_tx_bytes: Some(10),
+            radio_rx_bytes: Some(20),
+            energy_j: Some(123.456_789_012_345_67),
             rounds_lower_bound: Some(30),
             cost_lower_bound: None,
             gap: Some(4.0 / 3.0),
@@ -225,6 +225,8 @@ mod tests {
             comm_frames: 6,
             comm_cells: 7,
             frames_dropped: 8,
+            comm_cost: Some(9),
+            comm_bytes_2bit: None,
         }
     }
 

@@ -167,18 +167,22 @@ impl SweepConfig {
     /// The follow-up paper's protocol (`sweep --preset paper2`, docs/paper2.md §1): every
     /// method on 15x15 and 31x31, p 0.85 and 0.15, 1 to 10 agents (31x31 also 15 and 20),
     /// 500 runs, view range 2, decentralized with the range `floor(max(rows, cols) / 4)` and
-    /// zones (docs/decentralized.md §12); the team planner on the same mazes is the reference
-    /// condition.
+    /// zones (docs/decentralized.md §12), and the follow-up paper's own model (condition
+    /// `p2`, docs/paper2.md §6) on the same mazes and starts, for the paired comparison; the
+    /// team planner on the same mazes is the reference condition.
     pub fn paper2() -> SweepConfig {
         SweepConfig {
             sizes: vec![15, 31],
             agents: vec![1, 2, 4, 6, 8, 10],
             agents_by_size: vec![(31, vec![1, 2, 4, 6, 8, 10, 15, 20])],
             runs: 500,
-            faults: vec![Condition {
-                range: Some(CommRange::Quarter),
-                ..Condition::default()
-            }],
+            faults: vec![
+                Condition {
+                    range: Some(CommRange::Quarter),
+                    ..Condition::default()
+                },
+                Condition::P2,
+            ],
             zones: true,
             ..SweepConfig::paper()
         }
@@ -370,24 +374,25 @@ pub struct RunRow {
     pub planning_s: Option<f64>,
     /// Exploration time as the paper computes it (blank with `--timing off`).
     pub exploration_time_s: Option<f64>,
-    /// 90 degree turns.
+    /// 90 degree turns (blank for the p2 model, which records no trace; so the other units
+    /// of the energy and `energy_j`).
     #[serde(default)]
-    pub turns_90: u64,
+    pub turns_90: Option<u64>,
     /// 180 degree turns.
     #[serde(default)]
-    pub turns_180: u64,
+    pub turns_180: Option<u64>,
     /// Rounds an active robot stood still, summed over robots.
     #[serde(default)]
-    pub idle_rounds: u64,
+    pub idle_rounds: Option<u64>,
     /// Radio bytes sent.
     #[serde(default)]
-    pub radio_tx_bytes: u64,
+    pub radio_tx_bytes: Option<u64>,
     /// Radio bytes received.
     #[serde(default)]
-    pub radio_rx_bytes: u64,
+    pub radio_rx_bytes: Option<u64>,
     /// Energy under the sweep's prices, joules.
     #[serde(default)]
-    pub energy_j: f64,
+    pub energy_j: Option<f64>,
     /// Fewest rounds any team could need on the run's maze and starts (docs/lower-bound.md).
     #[serde(default)]
     pub rounds_lower_bound: Option<u32>,
@@ -413,6 +418,13 @@ pub struct RunRow {
     /// Decentralized runs: frames lost on the way to a robot in range.
     #[serde(default)]
     pub frames_dropped: u64,
+    /// p2 runs: the published count of communication, `2 x rows x cols` cells per ordered
+    /// pair in range per broadcast (blank for our planners).
+    #[serde(default)]
+    pub comm_cost: Option<u64>,
+    /// p2 runs: the same exchanges priced at 2 bits a cell, bytes (blank for our planners).
+    #[serde(default)]
+    pub comm_bytes_2bit: Option<u64>,
 }
 
 /// One run's scenario: its group, run index, seed, maze and starts.
@@ -652,6 +664,7 @@ pub fn run_with(
             let mut res = simulate(maze, starts, &spec, Record::default())?;
             let comm = res.comm.take();
             let res = res.priced(&energy).bounded(bounds[i]);
+            let act = res.measured_activity().copied();
             Ok((
                 i,
                 cv,
@@ -674,12 +687,12 @@ pub fn run_with(
                     unreachable_left: res.unreachable_left,
                     planning_s: cfg.timing.then_some(res.planning_s),
                     exploration_time_s: cfg.timing.then_some(res.exploration_time_s),
-                    turns_90: res.activity.turns_90,
-                    turns_180: res.activity.turns_180,
-                    idle_rounds: res.activity.idle_rounds,
-                    radio_tx_bytes: res.activity.radio_tx_bytes,
-                    radio_rx_bytes: res.activity.radio_rx_bytes,
-                    energy_j: res.energy_j,
+                    turns_90: act.map(|a| a.turns_90),
+                    turns_180: act.map(|a| a.turns_180),
+                    idle_rounds: act.map(|a| a.idle_rounds),
+                    radio_tx_bytes: act.map(|a| a.radio_tx_bytes),
+                    radio_rx_bytes: act.map(|a| a.radio_rx_bytes),
+                    energy_j: res.measured_energy_j(),
                     rounds_lower_bound: res.rounds_lower_bound,
                     cost_lower_bound: res.cost_lower_bound,
                     gap: res.gap,
@@ -688,6 +701,8 @@ pub fn run_with(
                     comm_frames: comm.as_ref().map_or(0, |c| c.comm_frames),
                     comm_cells: comm.as_ref().map_or(0, |c| c.comm_cells),
                     frames_dropped: comm.as_ref().map_or(0, |c| c.frames_dropped),
+                    comm_cost: res.p2.map(|p| p.comm_cost),
+                    comm_bytes_2bit: res.p2.map(|p| p.comm_bytes_2bit),
                 },
             ))
         })

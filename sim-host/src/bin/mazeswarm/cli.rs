@@ -88,6 +88,15 @@ pub(crate) enum Model {
     P2,
 }
 
+impl From<Model> for mazeswarm_sim::run::Model {
+    fn from(m: Model) -> Self {
+        match m {
+            Model::Ours => mazeswarm_sim::run::Model::Ours,
+            Model::P2 => mazeswarm_sim::run::Model::P2,
+        }
+    }
+}
+
 /// A named experiment: its methods, sizes, agents, densities, lambdas and runs.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Preset {
@@ -100,8 +109,10 @@ pub(crate) enum Preset {
     LambdaStudy,
     /// The follow-up paper's experiment (docs/paper2.md): every method decentralized, radio
     /// range floor(max(rows, cols) / 4), 15x15 and 31x31, p 0.85 and 0.15, 1 to 10 agents
-    /// (31x31 also 15 and 20), 500 runs, view range 2; the team planner on the same mazes
-    /// as the reference; the report compares with the follow-up paper's table.
+    /// (31x31 also 15 and 20), 500 runs, view range 2; the follow-up paper's own model
+    /// (`p2`) on the same mazes and starts; the team planner on the same mazes as the
+    /// reference; the report compares with the follow-up paper's table and, pairwise on the
+    /// same mazes, our radio planners with the p2 model.
     Paper2,
 }
 
@@ -138,6 +149,11 @@ pub(crate) struct ReplayArgs {
     pub(crate) gif: GifArgs,
     #[command(flatten)]
     pub(crate) comm: CommArgs,
+    /// The model: `ours` (the team planner, or the radio planner with --decentralized or a
+    /// radio flag) or `p2`, the follow-up paper's on the scenario's maze and starts
+    /// (docs/paper2.md §6; no trace, no radio flags).
+    #[arg(long, value_enum, default_value_t = Model::Ours)]
+    pub(crate) model: Model,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -167,21 +183,30 @@ pub(crate) struct SweepArgs {
         "preset", "methods", "sizes", "agents", "obstacle_probs", "runs", "lambdas",
         "jgr_lambda", "view_range", "seed", "out", "shard", "timing", "paper", "energy",
         "fail_rounds", "loss_probs", "comm_ranges", "comm_model", "mtu", "claim_expiry",
-        "zones", "no_zones", "presume",
+        "zones", "no_zones", "presume", "model",
     ])]
     pub(crate) resume: Option<PathBuf>,
-    /// A named experiment instead of --methods, --sizes, --agents, --obstacle-probs,
-    /// --lambdas, --jgr-lambda and --runs (which may then not be given); --seed, --out,
-    /// --shard, --threads, --timing, faults and --energy still apply.
+    /// A named experiment instead of --agents, --obstacle-probs, --lambdas, --jgr-lambda and
+    /// --comm-ranges (which may then not be given); --methods and --sizes then choose some of
+    /// the preset's, --runs replaces its runs; --seed, --out, --shard, --threads, --timing,
+    /// faults and --energy still apply.
     #[arg(long, value_enum)]
     pub(crate) preset: Option<Preset>,
+    /// `p2`: the follow-up paper's model runs the sweep's methods too, as condition `p2` on
+    /// the same mazes and starts (beside the team planner's reference runs and any radio
+    /// conditions), and the report compares our radio planners with it pairwise
+    /// (docs/paper2.md §6). `ours`: our planners only. Default: ours, but p2 with --preset
+    /// paper2, which runs both.
+    #[arg(long, value_enum)]
+    pub(crate) model: Option<Model>,
     /// Methods, comma-separated, in the order of every table (Copeland ties go to the first);
-    /// each at most once, as every other list.
-    #[arg(long, value_delimiter = ',', value_parser = parse::method,
-          default_value = "cu_new,nf,cu_mnm,cu_jgr,cu_bso,flood_fill,hedac")]
+    /// each at most once, as every other list. Default: cu_new,nf,cu_mnm,cu_jgr,cu_bso,
+    /// flood_fill,hedac. With --preset: some of the preset's methods, to run only those.
+    #[arg(long, value_delimiter = ',', value_parser = parse::method)]
     pub(crate) methods: Vec<MethodKind>,
-    /// Maze sides, comma-separated (5..=255; generated as 2*floor(n/2)+1).
-    #[arg(long, value_delimiter = ',', default_value = "15", allow_negative_numbers = true, value_parser = parse::size)]
+    /// Maze sides, comma-separated (5..=255; generated as 2*floor(n/2)+1). Default: 15. With
+    /// --preset: some of the preset's sizes, to run only those.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = parse::size)]
     pub(crate) sizes: Vec<u16>,
     /// Team sizes, comma-separated (1..=64).
     #[arg(long, value_delimiter = ',', default_value = "1,2,4,6,8,10", allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
@@ -189,9 +214,10 @@ pub(crate) struct SweepArgs {
     /// Obstacle probabilities, comma-separated, each in [0, 1].
     #[arg(long, value_delimiter = ',', default_value = "0.85,0.15", allow_negative_numbers = true, value_parser = parse::prob)]
     pub(crate) obstacle_probs: Vec<f64>,
-    /// Runs per (size, p, agents) group.
-    #[arg(long, default_value_t = 1000, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
-    pub(crate) runs: u32,
+    /// Runs per (size, p, agents) group. Default: 1000. With --preset: the runs of every
+    /// group instead of the preset's.
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    pub(crate) runs: Option<u32>,
     /// Lambdas of cu_new, comma-separated: several make a lambda sweep (rounds against lambda).
     #[arg(long, value_delimiter = ',', default_value = "0.2", allow_negative_numbers = true, value_parser = parse::lambda)]
     pub(crate) lambdas: Vec<f64>,

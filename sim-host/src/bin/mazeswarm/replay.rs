@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use mazeswarm_sim::air::{Comm, CommRange};
 use mazeswarm_sim::sim::{Planner, RoundHook, RoundView, replay_line_with};
 
-use crate::cli::ReplayArgs;
+use crate::cli::{Model, ReplayArgs};
 use crate::output;
 
 impl ReplayArgs {
@@ -21,6 +21,20 @@ impl ReplayArgs {
             || c.claim_expiry.is_some()
             || c.zones
             || c.presume.is_some();
+        if self.model == Model::P2 {
+            if on {
+                anyhow::bail!(
+                    "--decentralized / --comm-range and the radio flags do not work with --model p2 (its broadcast range is the paper's, floor(max(rows, cols) / 4))"
+                );
+            }
+            if self.render || self.gif.gif.is_some() {
+                anyhow::bail!(
+                    "{} does not work with --model p2 (it records no trace)",
+                    if self.render { "--render" } else { "--gif" }
+                );
+            }
+            return Ok(Planner::P2);
+        }
         if !on {
             return Ok(Planner::Team);
         }

@@ -17,6 +17,7 @@ impl RunArgs {
     pub(crate) fn settings(&self) -> RunSettings {
         let (o, p, c) = (&self.maze, &self.params, &self.comm);
         let mut s = RunSettings::default();
+        s.model = self.model.into();
         s.method = self.method;
         s.size = o.size.into();
         s.obstacle_prob = o.obstacle_prob;
@@ -48,7 +49,27 @@ pub(crate) fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     // Every setting checked before anything is written or run.
     let setup = settings.check()?;
     if a.model == Model::P2 {
-        return run_p2(&a, &settings, &setup.maze, &setup.starts);
+        let shown = [
+            (a.render, "--render"),
+            (a.gif.gif.is_some(), "--gif"),
+            (a.view_of.is_some(), "--view-of"),
+        ];
+        if let Some((_, flag)) = shown.iter().find(|(set, _)| *set) {
+            anyhow::bail!("{flag} does not work with --model p2 (it records no trace)");
+        }
+        let out = settings.run_checked(&setup, Record::default())?;
+        if a.json {
+            outln!("{}", serde_json::to_string(&out.result)?)?;
+        } else {
+            print_text(
+                &mut std::io::stdout().lock(),
+                &settings,
+                &out,
+                &Planner::P2,
+                "",
+            )?;
+        }
+        return Ok(ExitCode::SUCCESS);
     }
     if let Some(k) = a.view_of {
         if !settings.is_radio() {
@@ -132,6 +153,10 @@ pub(crate) fn print_text(
             c.range.map_or("inf".to_owned(), |r| r.to_string()),
             c.model.name()
         ),
+        Planner::P2 => format!(
+            "p2 model (the follow-up paper's), broadcast range {}",
+            r.p2.map_or(0, |p| p.broadcast_range)
+        ),
     };
     writeln!(
         w,
@@ -162,18 +187,19 @@ pub(crate) fn print_text(
         "map quality      {:.4}  (published: {:.4})",
         r.map_quality, r.published_map_quality
     )?;
-    let act = &r.activity;
-    writeln!(
-        w,
-        "energy           {:.1} J  ({} moves, {} + {} turns of 90/180 degrees, {} idle robot-rounds, {} + {} radio bytes sent/received)",
-        r.energy_j,
-        act.moves,
-        act.turns_90,
-        act.turns_180,
-        act.idle_rounds,
-        act.radio_tx_bytes,
-        act.radio_rx_bytes
-    )?;
+    if let Some(act) = r.measured_activity() {
+        writeln!(
+            w,
+            "energy           {:.1} J  ({} moves, {} + {} turns of 90/180 degrees, {} idle robot-rounds, {} + {} radio bytes sent/received)",
+            r.energy_j,
+            act.moves,
+            act.turns_90,
+            act.turns_180,
+            act.idle_rounds,
+            act.radio_tx_bytes,
+            act.radio_rx_bytes
+        )?;
+    }
     match (r.rounds_lower_bound, r.cost_lower_bound) {
         (Some(lb), Some(clb)) => {
             let gap = r.gap.map_or("-".to_owned(), |g| format!("{g:.3}"));
@@ -202,9 +228,22 @@ pub(crate) fn print_text(
             s.loss_prob
         )?;
     }
-    writeln!(w, "messages delayed {}", r.messages_delayed)?;
-    writeln!(w, "cycles broken    {}", r.cycles_broken)?;
-    writeln!(w, "trace checksum   {}", r.trace_checksum)?;
+    if let Some(p) = &r.p2 {
+        writeln!(
+            w,
+            "comm_cost        {} cells  ({} ordered pairs x 2 x rows x cols, as the paper counts)",
+            p.comm_cost, p.comm_pairs
+        )?;
+        writeln!(
+            w,
+            "comm_bytes_2bit  {} bytes  (the same exchanges at 2 bits a cell)",
+            p.comm_bytes_2bit
+        )?;
+    } else {
+        writeln!(w, "messages delayed {}", r.messages_delayed)?;
+        writeln!(w, "cycles broken    {}", r.cycles_broken)?;
+        writeln!(w, "trace checksum   {}", r.trace_checksum)?;
+    }
     writeln!(w, "planning time    {:.6} s", r.planning_s)?;
     writeln!(
         w,
@@ -253,66 +292,4 @@ pub(crate) fn print_text(
         writeln!(w, "robot stops      {}", c.robot_stops.join(" "))?;
     }
     Ok(())
-}
-
-/// `run --model p2`: the follow-up paper's model on the same maze and starts.
-fn run_p2(
-    a: &RunArgs,
-    settings: &RunSettings,
-    maze: &mazeswarm_sim::Maze,
-    starts: &[(usize, usize)],
-) -> anyhow::Result<ExitCode> {
-    let ours_only = [
-        (a.render, "--render"),
-        (a.gif.gif.is_some(), "--gif"),
-        (a.view_of.is_some(), "--view-of"),
-        (!a.faults.fail.is_empty(), "--fail"),
-        (a.faults.loss_prob > 0.0, "--loss-prob"),
-        (
-            settings.is_radio(),
-            "--decentralized / --comm-range and the radio flags",
-        ),
-    ];
-    if let Some((_, flag)) = ours_only.iter().find(|(set, _)| *set) {
-        anyhow::bail!("{flag} does not work with --model p2 (its broadcast range is the paper's)");
-    }
-    let spec = mazeswarm_sim::p2::P2Spec {
-        view_range: a.view_range,
-        lambda: a.params.lambda,
-        hedac_alpha: a.params.hedac_alpha,
-        hedac_iterations: a.params.hedac_iterations,
-        ..mazeswarm_sim::p2::P2Spec::new(a.method, a.maze.seed)
-    };
-    let r = mazeswarm_sim::p2::simulate(maze, starts, &spec)?;
-    if a.json {
-        outln!("{}", serde_json::to_string(&r)?)?;
-        return Ok(ExitCode::SUCCESS);
-    }
-    outln!(
-        "method {}  maze {}x{} p={} seed={}  agents {}  p2 model, broadcast range {}",
-        r.method,
-        r.rows,
-        r.cols,
-        a.maze.obstacle_prob,
-        a.maze.seed,
-        r.agents,
-        r.range
-    )?;
-    outln!("stopped          {}", r.stopped)?;
-    outln!(
-        "rounds           {}  (the union of the robots' maps complete)",
-        r.rounds
-    )?;
-    outln!("cost             {}", r.cost)?;
-    outln!("coverage         {:.4}", r.coverage)?;
-    outln!(
-        "comm_cost        {} cells  ({} ordered pairs x 2 x rows x cols, as the paper counts)",
-        r.comm_cost,
-        r.comm_pairs
-    )?;
-    outln!(
-        "comm_bytes_2bit  {} bytes  (the same exchanges at 2 bits a cell)",
-        r.comm_bytes_2bit
-    )?;
-    Ok(ExitCode::SUCCESS)
 }

@@ -21,7 +21,7 @@ use mazeswarm_sim::sweep::{
     self, Finished, Plan, Progress, RunRow, SweepConfig, SweepError, Variant,
 };
 
-use crate::cli::{Preset, SweepArgs};
+use crate::cli::{Model, Preset, SweepArgs};
 use crate::output;
 
 /// The worker threads: `threads` of them (default one per core), with room for the planners.
@@ -114,8 +114,14 @@ fn none_reads(variants: &[Variant], reads: fn(MethodKind) -> bool) -> Option<Str
 /// The sweep the flags describe, every flag checked: one with no effect is an error.
 fn config(a: &SweepArgs) -> anyhow::Result<SweepConfig> {
     check_lists(a)?;
+    let defaults = SweepConfig::paper();
+    let methods: Vec<MethodKind> = if a.methods.is_empty() {
+        defaults.variants.iter().map(|v| v.method).collect()
+    } else {
+        a.methods.clone()
+    };
     let mut variants = Vec::new();
-    for &m in &a.methods {
+    for &m in &methods {
         match m {
             MethodKind::CuNew => variants.extend(a.lambdas.iter().map(|&l| Variant {
                 method: m,
@@ -131,39 +137,90 @@ fn config(a: &SweepArgs) -> anyhow::Result<SweepConfig> {
             }),
         }
     }
-    let protocol = match a.preset {
+    let sizes: Vec<usize> = if a.sizes.is_empty() {
+        defaults.sizes.clone()
+    } else {
+        a.sizes.iter().map(|&s| usize::from(s)).collect()
+    };
+    let mut protocol = match a.preset {
         None => SweepConfig {
             variants,
-            sizes: a.sizes.iter().map(|&s| usize::from(s)).collect(),
+            sizes,
             agents: a.agents.iter().map(|&s| usize::from(s)).collect(),
             obstacle_probs: a.obstacle_probs.clone(),
-            runs: a.runs,
+            runs: a.runs.unwrap_or(defaults.runs),
             ..SweepConfig::paper()
         },
         Some(preset) => {
-            let defaults = SweepConfig::paper();
             let given = [
-                ("--methods", variants != defaults.variants),
-                ("--sizes", a.sizes != [15]),
                 ("--agents", a.agents != [1, 2, 4, 6, 8, 10]),
                 (
                     "--obstacle-probs",
                     a.obstacle_probs != defaults.obstacle_probs,
                 ),
-                ("--runs", a.runs != defaults.runs),
+                ("--lambdas", a.lambdas != [0.2]),
+                ("--jgr-lambda", a.jgr_lambda != 0.8),
                 ("--comm-ranges", !a.comm_ranges.is_empty()),
             ];
             if let Some((flag, _)) = given.iter().find(|g| g.1) {
                 anyhow::bail!("--preset fixes the protocol: leave out {flag}");
             }
-            match preset {
-                Preset::Paper => defaults,
+            let mut p = match preset {
+                Preset::Paper => defaults.clone(),
                 Preset::LambdaStudy => SweepConfig::lambda_study(),
                 Preset::Paper2 => SweepConfig::paper2(),
+            };
+            // --methods and --sizes choose some of the preset's; --runs replaces its runs.
+            for &m in &a.methods {
+                if !p.variants.iter().any(|v| v.method == m) {
+                    anyhow::bail!("--methods {m}: the preset does not run it");
+                }
             }
+            if !a.methods.is_empty() {
+                p.variants.retain(|v| a.methods.contains(&v.method));
+            }
+            for &s in &a.sizes {
+                if !p.sizes.contains(&usize::from(s)) {
+                    anyhow::bail!(
+                        "--sizes {s}: the preset's sizes are {}",
+                        p.sizes
+                            .iter()
+                            .map(usize::to_string)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    );
+                }
+            }
+            if !a.sizes.is_empty() {
+                p.sizes
+                    .retain(|s| a.sizes.iter().any(|&t| usize::from(t) == *s));
+            }
+            if let Some(r) = a.runs {
+                p.runs = r;
+                p.runs_by_size.clear();
+            }
+            p
         }
     };
-    let defaults = SweepConfig::paper();
+    // The p2 model: the preset's (paper2), or --model's choice.
+    match a.model {
+        Some(Model::Ours) => protocol.faults.retain(|c| !c.p2),
+        Some(Model::P2) if !protocol.faults.contains(&Condition::P2) => {
+            protocol.faults.push(Condition::P2);
+        }
+        _ => {}
+    }
+    if protocol.faults.contains(&Condition::P2)
+        && let Some(v) = protocol
+            .variants
+            .iter()
+            .find(|v| !MethodKind::ALL.contains(&v.method))
+    {
+        anyhow::bail!(
+            "--model p2 runs the paper's seven methods, and {} is not one of them: leave it out of --methods",
+            v.method
+        );
+    }
     let cfg = SweepConfig {
         variants: protocol.variants,
         sizes: protocol.sizes,
