@@ -1,5 +1,6 @@
 //! docs/metrics.md documents every key the binary prints and nothing else: the JSON line of
-//! `run --json` (team and radio) and `replay` (team and `--decentralized`), and the columns
+//! `run --json` (team, radio and `--model p2`) and `replay` (team, `--decentralized` and
+//! `--model p2`), and the columns
 //! of a sweep's `runs.csv`, `summary.csv` and `copeland.csv`. Both ways: a printed key the
 //! document does not name fails, and so does a documented key that is never printed.
 
@@ -101,7 +102,7 @@ fn golden(name: &str) -> String {
 fn every_json_key_is_documented_and_every_documented_key_is_printed() {
     let cu_new = golden("cu_new-15x15-p0.15-a4-101-0005.json");
     // The outputs, in the order of the columns of the document's table after the field.
-    let outputs: [(&str, Vec<&str>); 4] = [
+    let outputs: [(&str, Vec<&str>); 6] = [
         ("run --json", vec!["run", "--json", "--size", "9"]),
         (
             "run --json --comm-range R",
@@ -111,6 +112,14 @@ fn every_json_key_is_documented_and_every_documented_key_is_printed() {
         (
             "replay --decentralized",
             vec!["replay", "--decentralized", &cu_new],
+        ),
+        (
+            "run --json --model p2",
+            vec!["run", "--json", "--size", "9", "--model", "p2"],
+        ),
+        (
+            "replay --model p2",
+            vec!["replay", "--model", "p2", &cu_new],
         ),
     ];
     let doc = doc();
@@ -195,6 +204,8 @@ fn every_csv_column_is_documented_and_every_documented_column_is_written() {
             "3",
             "--fail-rounds",
             "3",
+            "--model",
+            "p2",
             "--out",
         ])
         .arg(&dir)
