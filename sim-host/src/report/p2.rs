@@ -37,6 +37,9 @@ pub struct PairedRow {
 
 type Key = (usize, u64, usize, u32);
 
+/// The values `(ours, p2)` of one metric from a pair of rows, if both have it.
+type Pick<'a> = &'a dyn Fn(&RunRow, &RunRow) -> Option<(f64, f64)>;
+
 fn key(r: &RunRow) -> Key {
     (r.size, r.obstacle_prob.to_bits(), r.agents, r.run)
 }
@@ -72,7 +75,7 @@ pub fn paired_rows(cfg: &SweepConfig, rows: &[RunRow]) -> Vec<PairedRow> {
                 if pairs.is_empty() {
                     continue;
                 }
-                let of = |f: &dyn Fn(&RunRow, &RunRow) -> Option<(f64, f64)>| {
+                let of = |f: Pick<'_>| {
                     paired_diff(
                         &pairs
                             .iter()
