@@ -597,6 +597,8 @@ mod relays {
         }
         // The relays were there to be ignored.
         assert!(relayed > 100, "{relayed}");
+    }
+}
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]

@@ -9,7 +9,7 @@ use crate::map::KnownMapView;
 use crate::methods::Method;
 use crate::methods::nf::nearest;
 use crate::patch::Patch;
-use crate::search::{Blocking, Layout, PathRule, Width, first_step};
+use crate::search::{Blocking, Layout, PathRule};
 use crate::sense::{AgentId, World, sense};
 
 use super::{Explorer, NoWorld, Step, Turn};
@@ -224,14 +224,14 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Layout>
         let at = *self.team.pos.get(agent)?;
         let map: &KnownMapView = &self.team.map;
         let mut bfs = self.bfs.view();
-        let goal = match target {
-            Some(t) => {
-                bfs.run(map, at, blocking, Some(t));
-                t
+        let (goal, d) = match target {
+            Some(t) => (t, bfs.run_to(map, at, blocking, t)?),
+            None => {
+                let near = nearest(map, &mut bfs, at, blocking, |c| accept(map, c))?;
+                (near.first, near.distance)
             }
-            None => nearest(map, &mut bfs, at, blocking, |c| accept(map, c))?.first,
         };
-        let step = first_step(&map.dims(), bfs.dist(), goal, PathRule::Snew)?;
+        let step = bfs.first_step_from(&map.dims(), goal, d, PathRule::Snew)?;
         Some((step, goal))
     }
 

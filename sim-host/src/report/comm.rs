@@ -117,7 +117,7 @@ fn cell(rows: &[RunRow], c: &Condition, v: &Variant, g: &Group) -> Option<Cell> 
         all_know_share: know.len() as f64 / n,
         cells: of(&|r| r.comm_cells as f64),
         bytes: mean(&|r| r.comm_bytes as f64),
-        heard: mean(&|r| r.radio_rx_bytes as f64),
+        heard: mean(&|r| r.radio_rx_bytes.unwrap_or(0) as f64),
         dropped: mean(&|r| r.frames_dropped as f64),
     })
 }
