@@ -119,9 +119,10 @@ def run(**settings: Any) -> Dict[str, Any]:
     ``lambda_``, ``hedac_alpha``, ``hedac_iterations``, ``hedac_field`` (``"f64"``, ``"f32"``
     or ``"fixed"``), ``method_seed``, ``fail`` (a list of ``(robot, round)``), ``loss_prob``,
     and the radio's ``decentralized``, ``comm_range`` (cells, ``"inf"`` or ``"quarter"``),
-    ``comm_model``, ``mtu``, ``claim_expiry``, ``zones``, ``presume``, ``relay``; ``energy``. Returns the
-    dict ``mazeswarm run --json`` prints for the same flags. (``--render``, ``--view-of``,
-    ``--gif`` and ``--json`` are the command line's outputs, not keywords.)"""
+    ``comm_model``, ``mtu``, ``claim_expiry``, ``zones``, ``presume``, ``relay``;
+    ``energy``. Returns the dict ``mazeswarm run --json`` prints for the same flags.
+    (``--render``, ``--view-of``, ``--gif`` and ``--json`` are the command line's outputs,
+    not keywords.)"""
     if "lambda_" in settings:
         settings["lambda"] = settings.pop("lambda_")
     model = settings.pop("model", "ours")
@@ -138,7 +139,7 @@ def sweep(as_frame: Optional[bool] = None, **settings: Any) -> Any:
     ``timing`` (a bool), ``preset`` (``"paper"``, ``"lambda-study"`` or ``"paper2"``),
     ``shard`` (``"K/N"`` or ``(K, N)``), ``energy``; the faults ``fail_rounds`` and
     ``loss_probs``; the radio's ``comm_ranges`` (cells, ``"inf"`` or ``"quarter"``),
-    ``comm_model``, ``mtu``, ``claim_expiry``, ``zones``, ``no_zones``, ``presume``. A bad
+    ``comm_model``, ``mtu``, ``claim_expiry``, ``zones``, ``no_zones``, ``presume``, ``relay``. A bad
     value, or one that would change nothing, is a ``ValueError`` with the CLI's message.
     Its runs (the rows of ``runs.csv``, one dict per run) as a list, or a pandas DataFrame
     when pandas is installed (``as_frame=None``) or asked for (``as_frame=True``).

@@ -52,6 +52,7 @@ def sweep_json(
     zones: bool = False,
     no_zones: bool = False,
     presume: Optional[str] = None,
+    relay: Optional[str] = None,
 ) -> str:
     """The runs of a sweep (the rows of ``runs.csv``) as a JSON list."""
 

@@ -4,7 +4,7 @@
 
 use mazeswarm_core::MethodKind;
 use mazeswarm_sim::Scenario;
-use mazeswarm_sim::air::{CommModel, CommRange, Presume};
+use mazeswarm_sim::air::{CommModel, CommRange, Presume, Relay};
 use mazeswarm_sim::energy::Prices;
 use mazeswarm_sim::run::RunSettings;
 use mazeswarm_sim::sim::Record;
@@ -169,7 +169,7 @@ fn shard_of(s: &Bound<'_, PyAny>) -> PyResult<(u32, u32)> {
     runs = None, lambdas = None, jgr_lambda = None, view_range = 2, seed = 1, timing = true,
     preset = None, shard = None, energy = None, fail_rounds = None, loss_probs = None,
     comm_ranges = None, comm_model = None, mtu = None, claim_expiry = None, zones = false,
-    no_zones = false, presume = None))]
+    no_zones = false, presume = None, relay = None))]
 #[allow(
     clippy::too_many_arguments,
     clippy::too_many_lines,
@@ -199,6 +199,7 @@ fn sweep_json(
     zones: bool,
     no_zones: bool,
     presume: Option<&str>,
+    relay: Option<&str>,
 ) -> PyResult<String> {
     let paper = SweepConfig::paper();
     // Each value as the CLI's parser takes it.
@@ -326,6 +327,13 @@ fn sweep_json(
                 .map_err(|e| value_error(format!("presume: {e}")))
         })
         .transpose()?;
+    let relay: Option<Relay> = relay
+        .map(|p| {
+            p.trim()
+                .parse()
+                .map_err(|e| value_error(format!("relay: {e}")))
+        })
+        .transpose()?;
 
     // check_lists: every list with each value once, sizes that make different mazes.
     once_each("methods", &method_kinds)?;
@@ -444,6 +452,7 @@ fn sweep_json(
         claim_expiry,
         zones: (zones || protocol.zones) && !no_zones,
         presume: presume.unwrap_or(defaults.presume),
+        relay: relay.unwrap_or(protocol.relay),
     };
     // The radio settings set the decentralized conditions: without one they would do nothing.
     if !cfg.conditions().iter().any(|c| c.range.is_some()) {
@@ -454,6 +463,7 @@ fn sweep_json(
             ("zones", zones),
             ("no_zones", no_zones),
             ("presume", presume.is_some()),
+            ("relay", relay.is_some()),
         ];
         if let Some((key, _)) = radio.iter().find(|r| r.1) {
             return Err(value_error(format!(
