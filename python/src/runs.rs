@@ -6,7 +6,7 @@ use mazeswarm_core::MethodKind;
 use mazeswarm_sim::Scenario;
 use mazeswarm_sim::air::{CommModel, CommRange, Presume, Relay};
 use mazeswarm_sim::energy::Prices;
-use mazeswarm_sim::run::RunSettings;
+use mazeswarm_sim::run::{Model, RunSettings};
 use mazeswarm_sim::sim::Record;
 use mazeswarm_sim::sweep::{self, Condition, SweepConfig, Variant};
 use pyo3::prelude::*;
@@ -28,10 +28,11 @@ fn settings_error(e: &serde_json::Error) -> PyErr {
 #[pyfunction]
 #[pyo3(signature = (settings, model = "ours"))]
 fn run_json(py: Python<'_>, settings: &str, model: &str) -> PyResult<String> {
-    let s: RunSettings = serde_json::from_str(settings).map_err(|e| settings_error(&e))?;
+    let mut s: RunSettings = serde_json::from_str(settings).map_err(|e| settings_error(&e))?;
+    // `--model p2` is one more planner of the one run entry, as the CLI runs it.
     match model {
         "ours" => {}
-        "p2" => return run_p2(py, &s),
+        "p2" => s.model = Model::P2,
         _ => {
             return Err(value_error(format!(
                 "model: {model:?} is not a model (ours or p2)"
@@ -42,39 +43,6 @@ fn run_json(py: Python<'_>, settings: &str, model: &str) -> PyResult<String> {
         .detach(|| s.run(Record::default()).map_err(|e| e.to_string()))
         .map_err(value_error)?;
     serde_json::to_string(&out.result).map_err(value_error)
-}
-
-/// `run --model p2` (sim-host/src/bin/mazeswarm/run.rs): the follow-up paper's model on the
-/// maze and starts of `s`, as the JSON line `mazeswarm run --model p2 --json` prints.
-fn run_p2(py: Python<'_>, s: &RunSettings) -> PyResult<String> {
-    let setup = s.check().map_err(value_error)?;
-    let ours_only = [
-        (!s.fail.is_empty(), "fail"),
-        (s.loss_prob > 0.0, "loss_prob"),
-        (
-            s.is_radio(),
-            "decentralized / comm_range and the radio settings",
-        ),
-    ];
-    if let Some((_, key)) = ours_only.iter().find(|(set, _)| *set) {
-        return Err(value_error(format!(
-            "{key} does not work with model p2 (its broadcast range is the paper's)"
-        )));
-    }
-    let spec = mazeswarm_sim::p2::P2Spec {
-        view_range: s.view_range,
-        lambda: s.lambda,
-        hedac_alpha: s.hedac_alpha,
-        hedac_iterations: s.hedac_iterations,
-        ..mazeswarm_sim::p2::P2Spec::new(s.method, s.seed)
-    };
-    let r = py
-        .detach(|| {
-            mazeswarm_sim::p2::simulate(&setup.maze, &setup.starts, &spec)
-                .map_err(|e| e.to_string())
-        })
-        .map_err(value_error)?;
-    serde_json::to_string(&r).map_err(value_error)
 }
 
 /// Replays a scenario (the JSON of a scenario file, docs/scenario-format.md): the line

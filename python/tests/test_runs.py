@@ -165,7 +165,7 @@ def test_sweep_with_faults_and_radio_is_the_cli_sweep(cli, tmp_path):
          ["--methods", "nf", "--comm-ranges", "3", "--presume", "oracle"], "has no effect on nf"),
         (dict(loss_probs=[1.5]), ["--loss-probs", "1.5"], "is outside [0, 1]"),
         (dict(shard="3/2"), ["--shard", "3/2"], "K must be in 1..=N"),
-        (dict(preset="paper2", runs=5), ["--preset", "paper2", "--runs", "5"], "fixes the protocol"),
+        (dict(preset="paper2", agents=[2]), ["--preset", "paper2", "--agents", "2"], "fixes the protocol"),
         (dict(sizes=[15, 14]), ["--sizes", "15,14"], "both make 15x15 mazes"),
     ],
 )
