@@ -95,8 +95,15 @@ def test_run_model_p2_is_the_cli(cli):
     r = mazeswarm.run(model="p2", method="cu_new", agents=4, seed=2)
     code, out, err = run_cli(cli, "run", "--model", "p2", "--agents", "4", "--seed", "2", "--json")
     assert code == 0, err
-    assert r == json.loads(out)
-    with pytest.raises(ValueError, match="does not work with model p2"):
+    cli_line = json.loads(out)
+    # Everything but the two measured times, which differ from run to run.
+    timed = ("planning_s", "exploration_time_s")
+    for d in (r, cli_line):
+        for k in timed:
+            assert d.pop(k) >= 0
+    assert r == cli_line
+    assert r["model"] == "p2" and "comm_cost" in r and "comm_bytes_2bit" in r
+    with pytest.raises(ValueError, match="work with --model p2"):
         mazeswarm.run(model="p2", comm_range=3)
     with pytest.raises(ValueError, match="is not a model"):
         mazeswarm.run(model="p3")
