@@ -390,6 +390,56 @@ pub struct PairedDiff {
     /// `Better` / `Tie` / `Worse` at 95%: `|z|` against Student's 0.975 quantile for `n - 1`
     /// degrees of freedom (1.96 for large `n`, where the normal approximation holds).
     pub verdict: Verdict,
+    /// Two-sided p-value of the Wilcoxon signed-rank test on the same differences
+    /// ([`wilcoxon`]), which does not assume them normal: a check beside `z` for skewed
+    /// metrics such as communication (NaN where it is undefined).
+    pub wilcoxon_p: f64,
+}
+
+/// The Wilcoxon signed-rank test of differences `d` against a median of 0, two-sided, in
+/// its normal approximation: zero differences are dropped (Wilcoxon's treatment), tied
+/// absolute differences get their mean rank, and the variance is corrected for the ties:
+/// with `n` non-zero differences, `W+` the rank sum of the positive ones,
+/// `z = (W+ - n(n+1)/4) / sqrt(n(n+1)(2n+1)/24 - sum(t^3 - t)/48)` over the tie groups of
+/// sizes `t`, no continuity correction (as `scipy.stats.wilcoxon(d, correction=False,
+/// method="approx")`). Returns `(z, p)`; `(0, 1)` when every difference is 0, NaN when
+/// there are none.
+pub fn wilcoxon(d: &[f64]) -> (f64, f64) {
+    let mut a: Vec<(f64, bool)> = d
+        .iter()
+        .filter(|x| **x != 0.0 && !x.is_nan())
+        .map(|&x| (x.abs(), x > 0.0))
+        .collect();
+    if d.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let n = a.len();
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    a.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let (mut w_plus, mut ties) = (0.0, 0.0);
+    let mut i = 0;
+    while i < n {
+        let mut j = i;
+        while j + 1 < n && a.get(j + 1).map(|x| x.0) == a.get(i).map(|x| x.0) {
+            j += 1;
+        }
+        // Ranks i+1 ..= j+1 share their mean.
+        let rank = (i + j + 2) as f64 / 2.0;
+        let t = (j - i + 1) as f64;
+        ties += t * t * t - t;
+        w_plus += rank * a.get(i..=j).map_or(0, |g| g.iter().filter(|x| x.1).count()) as f64;
+        i = j + 1;
+    }
+    let nf = n as f64;
+    let mean = nf * (nf + 1.0) / 4.0;
+    let var = nf * (nf + 1.0) * (2.0 * nf + 1.0) / 24.0 - ties / 48.0;
+    if var <= 0.0 {
+        return (0.0, 1.0);
+    }
+    let z = (w_plus - mean) / var.sqrt();
+    (z, (2.0 * (1.0 - normal_cdf(z.abs()))).clamp(0.0, 1.0))
 }
 
 /// The paired difference of `pairs`, `a - b` for each `(a, b)`, with its verdict at 95%.
@@ -404,6 +454,7 @@ pub fn paired_diff(pairs: &[(f64, f64)]) -> PairedDiff {
             z: f64::NAN,
             p: f64::NAN,
             verdict: Verdict::Tie,
+            wilcoxon_p: f64::NAN,
         };
     }
     let z = if s.sem > 0.0 {
@@ -429,6 +480,7 @@ pub fn paired_diff(pairs: &[(f64, f64)]) -> PairedDiff {
         z,
         p,
         verdict,
+        wilcoxon_p: wilcoxon(&diffs).1,
     }
 }
 
@@ -612,6 +664,40 @@ mod tests {
         assert_eq!((d.n, d.verdict), (1, Verdict::Tie));
         assert!(d.z.is_nan() && d.sem.is_nan());
         assert_eq!(paired_diff(&[]).n, 0);
+    }
+
+    #[test]
+    fn wilcoxon_signed_rank_on_hand_computed_values() {
+        // 1..=10, no ties, no zeros: W+ = 55, mean 27.5, variance 10 * 11 * 21 / 24 = 96.25,
+        // z = 27.5 / 9.8107 = 2.80306, p = 0.005062 (scipy's approx, no correction).
+        let d: Vec<f64> = (1..=10).map(f64::from).collect();
+        let (z, p) = wilcoxon(&d);
+        assert!((z - 2.803_060).abs() < 1e-5, "{z}");
+        assert!((p - 0.005_062).abs() < 1e-5, "{p}");
+        // Zeros dropped and ties: 1, 2, 2, -3, 4, 0, 5, -1, 6, 7 -> 9 non-zero; |d| ranks
+        // 1.5 1.5 (the two 1s), 3.5 3.5 (the 2s), 5 (the -3), 6, 7, 8, 9. W+ = 1.5 + 3.5 +
+        // 3.5 + 6 + 7 + 8 + 9 = 38.5, mean 22.5; variance 9 * 10 * 19 / 24 - (6 + 6) / 48 =
+        // 71.0; z = 16 / sqrt(71) = 1.898851, p = 0.057584.
+        let (z, p) = wilcoxon(&[1.0, 2.0, 2.0, -3.0, 4.0, 0.0, 5.0, -1.0, 6.0, 7.0]);
+        assert!((z - 1.898_851).abs() < 1e-5, "{z}");
+        assert!((p - 0.057_584).abs() < 1e-5, "{p}");
+        // Four tied 1s and a 2: W+ = 2.5 + 2.5 + 5 = 10, mean 7.5, variance 13.75 - 60 / 48
+        // = 12.5, z = 0.707107, p = 0.479500. Signs reversed: z negated, p the same.
+        let (z, p) = wilcoxon(&[-1.0, 1.0, -1.0, 1.0, 2.0]);
+        assert!((z - 0.707_107).abs() < 1e-5 && (p - 0.479_500).abs() < 1e-5, "{z} {p}");
+        let (zr, pr) = wilcoxon(&[1.0, -1.0, 1.0, -1.0, -2.0]);
+        assert!((zr + z).abs() < 1e-12 && (pr - p).abs() < 1e-12);
+        // All zero: no evidence; none: undefined.
+        assert_eq!(wilcoxon(&[0.0, 0.0]), (0.0, 1.0));
+        assert!(wilcoxon(&[]).1.is_nan());
+        // paired_diff carries it: a skewed sample whose t test sees a tie (one large
+        // difference inflates the SE) but whose ranks are all on one side.
+        let pairs: Vec<(f64, f64)> = (0..12)
+            .map(|i| (if i == 0 { 100.0 } else { 1.0 }, 0.0))
+            .collect();
+        let d = paired_diff(&pairs);
+        assert_eq!(d.verdict, Verdict::Tie, "z {}", d.z);
+        assert!(d.wilcoxon_p < 0.001, "{}", d.wilcoxon_p);
     }
 
     #[test]

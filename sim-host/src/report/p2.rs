@@ -98,7 +98,7 @@ pub fn paired_rows(cfg: &SweepConfig, rows: &[RunRow]) -> Vec<PairedRow> {
     out
 }
 
-/// `+1.23 ± 0.45 (z +2.7) **worse**`, with `digits` decimals.
+/// `+1.23 ± 0.45 (z +2.7, W p 0.007) **worse**`, with `digits` decimals.
 fn cell(d: &PairedDiff, digits: usize) -> String {
     if d.n < 2 {
         return format!("{:+.digits$} (n < 2) tie", d.mean);
@@ -108,9 +108,23 @@ fn cell(d: &PairedDiff, digits: usize) -> String {
         v => format!("**{}**", v.name()),
     };
     format!(
-        "{:+.digits$} ± {:.digits$} (z {:+.1}) {verdict}",
-        d.mean, d.sem, d.z
+        "{:+.digits$} ± {:.digits$} (z {:+.1}, W p {}) {verdict}",
+        d.mean,
+        d.sem,
+        d.z,
+        p_value(d.wilcoxon_p)
     )
+}
+
+/// A p-value in three significant places, `< 0.001` below that.
+fn p_value(p: f64) -> String {
+    if p.is_nan() {
+        "n/a".to_owned()
+    } else if p < 0.001 {
+        "< 0.001".to_owned()
+    } else {
+        format!("{p:.3}")
+    }
 }
 
 /// The report's section on the p2 model, or `None` if the sweep has no p2 runs.
@@ -143,7 +157,12 @@ pub fn section(cfg: &SweepConfig, rows: &[RunRow]) -> Option<String> {
          mazes and starts (run `i` of a group is one maze for both): the mean of `ours - p2` \
          per run ± its standard error, z = mean / SE, and the verdict at 95% (|z| above \
          Student's 0.975 quantile for n - 1 degrees of freedom, 1.96 for large n; lower is \
-         better, so **better** means ours is significantly lower). `cells`: our frames' map \
+         better, so **better** means ours is significantly lower); `W p`: the two-sided p-value of \
+         the Wilcoxon signed-rank test on the same differences (normal approximation, zeros \
+         dropped, ties corrected), which does not lean on the differences being normal: where \
+         it and the verdict disagree (p below 0.05 on a tie, or above it on a verdict), the \
+         typical run and the mean differ, a few runs with large differences deciding the \
+         mean. `cells`: our frames' map \
          cells (each broadcast counted once) against the p2 model's `comm_cost`; `bytes`: our \
          frames' bytes (headers and CRCs included, each broadcast once) against \
          `comm_bytes_2bit`, the p2 model's exchanges at 2 bits a cell per receiver.\n"
