@@ -136,7 +136,10 @@ def sweep(as_frame: Optional[bool] = None, **settings: Any) -> Any:
     protocol: 84,000 explorations, a few seconds) and its keywords, the flags with ``_`` for
     ``-`` and lists for its comma-separated values: ``methods``, ``sizes``, ``agents``,
     ``obstacle_probs``, ``runs``, ``lambdas``, ``jgr_lambda``, ``view_range``, ``seed``,
-    ``timing`` (a bool), ``preset`` (``"paper"``, ``"lambda-study"`` or ``"paper2"``),
+    ``timing`` (a bool), ``preset`` (``"paper"``, ``"lambda-study"`` or ``"paper2"``; as
+    with ``--preset``, ``methods`` and ``sizes`` then choose some of the preset's and ``runs``
+    replaces its runs), ``model`` (``"ours"`` drops a preset's p2 runs, ``"p2"`` adds the
+    follow-up paper's model on the same mazes, as ``--model``),
     ``shard`` (``"K/N"`` or ``(K, N)``), ``energy``; the faults ``fail_rounds`` and
     ``loss_probs``; the radio's ``comm_ranges`` (cells, ``"inf"`` or ``"quarter"``),
     ``comm_model``, ``mtu``, ``claim_expiry``, ``zones``, ``no_zones``, ``presume``, ``relay``. A bad

@@ -137,7 +137,7 @@ fn shard_of(s: &Bound<'_, PyAny>) -> PyResult<(u32, u32)> {
     runs = None, lambdas = None, jgr_lambda = None, view_range = 2, seed = 1, timing = true,
     preset = None, shard = None, energy = None, fail_rounds = None, loss_probs = None,
     comm_ranges = None, comm_model = None, mtu = None, claim_expiry = None, zones = false,
-    no_zones = false, presume = None, relay = None))]
+    no_zones = false, presume = None, relay = None, model = None))]
 #[allow(
     clippy::too_many_arguments,
     clippy::too_many_lines,
@@ -168,6 +168,7 @@ fn sweep_json(
     no_zones: bool,
     presume: Option<&str>,
     relay: Option<&str>,
+    model: Option<&str>,
 ) -> PyResult<String> {
     let paper = SweepConfig::paper();
     // Each value as the CLI's parser takes it.
@@ -359,14 +360,13 @@ fn sweep_json(
         },
         Some(p) => {
             // As the CLI: a value other than the default is given (the lambdas are part of
-            // the methods' variants).
+            // the methods' variants); methods, sizes and runs choose part of the preset.
             let d = SweepConfig::paper();
             let given = [
-                ("methods", variants != d.variants),
-                ("sizes", size_list != d.sizes),
                 ("agents", agent_list != d.agents),
                 ("obstacle_probs", prob_list != d.obstacle_probs),
-                ("runs", run_count != d.runs),
+                ("lambdas", lambda_list != [0.2]),
+                ("jgr_lambda", jgr != 0.8),
                 ("comm_ranges", !comm_ranges.is_empty()),
             ];
             if let Some((key, _)) = given.iter().find(|g| g.1) {
@@ -374,9 +374,28 @@ fn sweep_json(
                     "preset: fixes the protocol: leave out {key}"
                 )));
             }
-            p
+            let chosen: &[MethodKind] = if methods.is_some() {
+                &method_kinds
+            } else {
+                &[]
+            };
+            let sizes: &[usize] = if sizes.is_some() { &size_list } else { &[] };
+            sweep::settings::narrow_preset(p, chosen, sizes, runs.map(|_| run_count), &key)
+                .map_err(value_error)?
         }
     };
+    let mut protocol = protocol;
+    let model = match model {
+        None => None,
+        Some("ours") => Some(Model::Ours),
+        Some("p2") => Some(Model::P2),
+        Some(m) => {
+            return Err(value_error(format!(
+                "model: {m:?} is not a model (ours or p2)"
+            )));
+        }
+    };
+    sweep::settings::apply_model(&mut protocol, model, &key).map_err(value_error)?;
     // The conditions besides the team planner's fault-free one (the CLI's `conditions`).
     let mut faults = protocol.faults.clone();
     faults.extend(fail_rounds.iter().map(|&r| Condition {
@@ -490,6 +509,11 @@ fn sweep_json(
         .detach(|| sweep::run(&cfg, &|| {}).map_err(|e| e.to_string()))
         .map_err(value_error)?;
     serde_json::to_string(&rows).map_err(value_error)
+}
+
+/// A setting as the Python keywords name it in a message: `methods`.
+fn key(k: &str) -> String {
+    k.replace('-', "_")
 }
 
 /// Adds the functions of this module to `m`.

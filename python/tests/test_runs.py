@@ -82,6 +82,40 @@ def test_sweep_is_the_cli_sweep(cli, tmp_path):
         assert int(r["cost"]) == m["cost"]
 
 
+@pytest.mark.parametrize(
+    "kwargs, flags",
+    [
+        # --preset with --methods, --sizes and --runs choosing part of it (paper2: our radio
+        # planner and the p2 model beside the team planner).
+        (dict(preset="paper2", methods=["nf", "cu_new"], sizes=[15], runs=2),
+         ["--preset", "paper2", "--methods", "nf,cu_new", "--sizes", "15", "--runs", "2"]),
+        # --model ours drops the preset's p2 runs; --model p2 adds them to a plain sweep.
+        (dict(preset="paper2", methods=["hedac"], sizes=[15], runs=1, model="ours"),
+         ["--preset", "paper2", "--methods", "hedac", "--sizes", "15", "--runs", "1", "--model", "ours"]),
+        (dict(methods=["cu_bso"], sizes=[9], agents=[2], obstacle_probs=[0.85], runs=3, model="p2"),
+         ["--methods", "cu_bso", "--sizes", "9", "--agents", "2", "--obstacle-probs", "0.85",
+          "--runs", "3", "--model", "p2"]),
+    ],
+)
+def test_sweep_preset_and_model_are_the_cli_sweep(cli, tmp_path, kwargs, flags):
+    rows = mazeswarm.sweep(as_frame=False, timing=False, **kwargs)
+    code, _, err = run_cli(cli, "sweep", *flags, "--timing", "off", "--out", str(tmp_path))
+    assert code == 0, err
+    with open(tmp_path / "runs.csv", newline="") as f:
+        ref = list(csv.DictReader(f))
+    key = lambda r: (r["method"], int(r["size"]), float(r["obstacle_prob"]), int(r["agents"]),
+                     int(r["run"]), r["fault"])
+    mine = {key(r): r for r in rows}
+    assert len(ref) == len(mine) == len(rows)
+    for r in ref:
+        m = mine[key(r)]
+        for col in ("rounds", "cost"):
+            assert int(r[col]) == m[col], (key(r), col)
+        assert r["stopped"] == m["stopped"]
+    faults = {r["fault"] for r in ref}
+    assert ("p2" in faults) == (kwargs.get("model") != "ours"), faults
+
+
 def test_sweep_bad_arguments():
     with pytest.raises(ValueError, match="runs"):
         mazeswarm.sweep(runs=0)
@@ -89,6 +123,8 @@ def test_sweep_bad_arguments():
         mazeswarm.sweep(methods=["nf", "nf"], runs=1)
     with pytest.raises(ValueError, match="size"):
         mazeswarm.sweep(sizes=[3], runs=1)
+    with pytest.raises(ValueError, match='model: "ours2" is not a model'):
+        mazeswarm.sweep(model="ours2", runs=1)
 
 
 def test_run_model_p2_is_the_cli(cli):
@@ -173,14 +209,20 @@ def test_sweep_with_faults_and_radio_is_the_cli_sweep(cli, tmp_path):
         (dict(loss_probs=[1.5]), ["--loss-probs", "1.5"], "is outside [0, 1]"),
         (dict(shard="3/2"), ["--shard", "3/2"], "K must be in 1..=N"),
         (dict(preset="paper2", agents=[2]), ["--preset", "paper2", "--agents", "2"], "fixes the protocol"),
+        (dict(preset="paper2", methods=["cu_zone"]), ["--preset", "paper2", "--methods", "cu_zone"],
+         "cu_zone: the preset does not run it"),
+        (dict(preset="paper2", sizes=[63]), ["--preset", "paper2", "--sizes", "63"],
+         "63: the preset's sizes are 15, 31"),
+        (dict(model="p2", methods=["cu_zone"]), ["--model", "p2", "--methods", "cu_zone"],
+         "p2 runs the paper's seven methods, and cu_zone is not one of them"),
         (dict(sizes=[15, 14]), ["--sizes", "15,14"], "both make 15x15 mazes"),
     ],
 )
 def test_sweep_errors_are_the_cli_messages(cli, tmp_path, kwargs, flags, phrase):
-    # runs=1 so that a check that failed to refuse would not start the paper's 84,000 runs.
-    if "preset" not in kwargs:
-        kwargs = dict(runs=1, **kwargs)
-        flags = ["--runs", "1", *flags]
+    # runs=1 so that a check that failed to refuse would not start the paper's 84,000 runs
+    # (a preset takes --runs too).
+    kwargs = dict(runs=1, **kwargs)
+    flags = ["--runs", "1", *flags]
     with pytest.raises(ValueError) as e:
         mazeswarm.sweep(**kwargs)
     msg = str(e.value)

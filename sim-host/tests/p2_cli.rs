@@ -294,6 +294,21 @@ fn the_paper2_preset_writes_the_paired_comparison() {
         row[5]
     );
     assert!(report.contains("Our cu_new under `rangequarter` against CU-LVP on the 10 rows"));
+    // Each paired cell carries the Wilcoxon signed-rank p beside z.
+    for cell in &row[5..9] {
+        assert!(cell.contains(", W p "), "{cell}");
+    }
+    // cu_new alone: the paired tests against cu_new say there is nothing to pair, instead
+    // of tables with a header and no row.
+    let paired = report
+        .split("## Paired tests against cu_new")
+        .nth(1)
+        .expect("the section");
+    assert!(
+        paired.trim_start().starts_with("cu_new is the only method of this sweep"),
+        "{paired}"
+    );
+    assert!(!report.contains("### rounds, all agent counts together"), "{report}");
     // --model ours drops the preset's p2 runs.
     let _ = std::fs::remove_dir_all(&dir);
     let out = bin()
@@ -361,9 +376,15 @@ fn sweep_model_p2_adds_the_p2_condition_beside_ours() {
     assert_eq!(runs.lines().count(), 1 + 3 * 8);
     let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(report.contains("#### range2 against p2"), "{report}");
-    assert!(
-        report.contains("| 9x9 | 0.85 | 3 | hedac | 2 |"),
-        "{report}"
-    );
+    // Every method is paired with the p2 model's same method, not only cu_new.
+    for m in ["nf", "hedac"] {
+        for a in [1, 3] {
+            let head = format!("| 9x9 | 0.85 | {a} | {m} | 2 |");
+            assert!(report.contains(&head), "{head} in {report}");
+        }
+    }
+    // Two methods: the paired tests against cu_new are not there (no cu_new), and the
+    // note for a lone baseline is not either.
+    assert!(!report.contains("is the only method of this sweep"), "{report}");
     let _ = std::fs::remove_dir_all(&dir);
 }

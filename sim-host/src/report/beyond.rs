@@ -148,6 +148,16 @@ pub fn section(
         return Ok(Some(md));
     };
     let _ = writeln!(md, "## Paired tests against {}\n", label(cfg, base));
+    if cfg.variants.iter().all(|v| v == base) {
+        // Only the baseline ran: the tables would have a header and no row.
+        let _ = writeln!(
+            md,
+            "{} is the only method of this sweep: there is nothing to pair it with (run \
+             `--methods` with two or more).\n",
+            label(cfg, base)
+        );
+        return Ok(Some(md));
+    }
     let _ = writeln!(
         md,
         "Run i of a group is the same maze and starts for every method, so each run of a \

@@ -10,6 +10,8 @@
 //!   and `merge`;
 //! - [`journal`]: the state of a sweep under way, which `sweep --resume` finishes;
 //! - [`eta`]: how long the rest of a sweep will take, from the explorations timed so far;
+//! - [`settings`]: what `--preset` takes beside a preset, and `--model`, for the CLI and
+//!   the Python package alike;
 //! - [`error`]: what can go wrong in all of it.
 
 mod condition;
@@ -17,6 +19,7 @@ pub mod error;
 pub mod eta;
 pub mod files;
 pub mod journal;
+pub mod settings;
 
 use std::time::{Duration, Instant};
 

@@ -18,10 +18,10 @@ use mazeswarm_sim::sweep::Condition;
 use mazeswarm_sim::sweep::eta::{Eta, describe};
 use mazeswarm_sim::sweep::journal::{Journal, State};
 use mazeswarm_sim::sweep::{
-    self, Finished, Plan, Progress, RunRow, SweepConfig, SweepError, Variant,
+    self, Finished, Plan, Progress, RunRow, SweepConfig, SweepError, Variant, settings,
 };
 
-use crate::cli::{Model, Preset, SweepArgs};
+use crate::cli::{Preset, SweepArgs};
 use crate::output;
 
 /// The worker threads: `threads` of them (default one per core), with room for the planners.
@@ -111,6 +111,11 @@ fn none_reads(variants: &[Variant], reads: fn(MethodKind) -> bool) -> Option<Str
     })
 }
 
+/// A setting as the CLI names it in a message: `--methods`.
+fn flag(k: &str) -> String {
+    format!("--{k}")
+}
+
 /// The sweep the flags describe, every flag checked: one with no effect is an error.
 fn config(a: &SweepArgs) -> anyhow::Result<SweepConfig> {
     check_lists(a)?;
@@ -165,62 +170,18 @@ fn config(a: &SweepArgs) -> anyhow::Result<SweepConfig> {
             if let Some((flag, _)) = given.iter().find(|g| g.1) {
                 anyhow::bail!("--preset fixes the protocol: leave out {flag}");
             }
-            let mut p = match preset {
+            let p = match preset {
                 Preset::Paper => defaults.clone(),
                 Preset::LambdaStudy => SweepConfig::lambda_study(),
                 Preset::Paper2 => SweepConfig::paper2(),
             };
             // --methods and --sizes choose some of the preset's; --runs replaces its runs.
-            for &m in &a.methods {
-                if !p.variants.iter().any(|v| v.method == m) {
-                    anyhow::bail!("--methods {m}: the preset does not run it");
-                }
-            }
-            if !a.methods.is_empty() {
-                p.variants.retain(|v| a.methods.contains(&v.method));
-            }
-            for &s in &a.sizes {
-                if !p.sizes.contains(&usize::from(s)) {
-                    anyhow::bail!(
-                        "--sizes {s}: the preset's sizes are {}",
-                        p.sizes
-                            .iter()
-                            .map(usize::to_string)
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    );
-                }
-            }
-            if !a.sizes.is_empty() {
-                p.sizes
-                    .retain(|s| a.sizes.iter().any(|&t| usize::from(t) == *s));
-            }
-            if let Some(r) = a.runs {
-                p.runs = r;
-                p.runs_by_size.clear();
-            }
-            p
+            let sizes: Vec<usize> = a.sizes.iter().map(|&s| usize::from(s)).collect();
+            settings::narrow_preset(p, &a.methods, &sizes, a.runs, &flag).map_err(anyhow::Error::msg)?
         }
     };
     // The p2 model: the preset's (paper2), or --model's choice.
-    match a.model {
-        Some(Model::Ours) => protocol.faults.retain(|c| !c.p2),
-        Some(Model::P2) if !protocol.faults.contains(&Condition::P2) => {
-            protocol.faults.push(Condition::P2);
-        }
-        _ => {}
-    }
-    if protocol.faults.contains(&Condition::P2)
-        && let Some(v) = protocol
-            .variants
-            .iter()
-            .find(|v| !MethodKind::ALL.contains(&v.method))
-    {
-        anyhow::bail!(
-            "--model p2 runs the paper's seven methods, and {} is not one of them: leave it out of --methods",
-            v.method
-        );
-    }
+    settings::apply_model(&mut protocol, a.model.map(Into::into), &flag).map_err(anyhow::Error::msg)?;
     let cfg = SweepConfig {
         variants: protocol.variants,
         sizes: protocol.sizes,
