@@ -24,18 +24,30 @@ pub(crate) fn tuple_hash(row: usize, col: usize) -> u64 {
     if acc == u64::MAX { 1_546_275_796 } else { acc }
 }
 
-/// A CPython set of cells (keys are cell indices, with their tuple hashes).
+/// A CPython set of cells. A slot holds `key + 1` (0: empty); a key's hash is `hash[key]`
+/// (the tuple hash of the cell), so a slot compares keys only: equal keys have equal hashes.
+/// The probing, the growth and the slot order are CPython's; the table is 4 bytes a slot
+/// instead of the 16 of CPython's `(hash, key)` entries.
 #[derive(Clone, Debug)]
 pub(crate) struct PySet {
-    table: Vec<Option<(u64, usize)>>,
+    table: Vec<u32>,
     fill: usize,
+    /// The old table during a resize (kept for its allocation).
+    spare: Vec<u32>,
+}
+
+impl Default for PySet {
+    fn default() -> Self {
+        PySet::new()
+    }
 }
 
 impl PySet {
     pub(crate) fn new() -> PySet {
         PySet {
-            table: vec![None; MIN_SIZE],
+            table: vec![0; MIN_SIZE],
             fill: 0,
+            spare: Vec::new(),
         }
     }
 
@@ -46,17 +58,33 @@ impl PySet {
     /// `set(list)`: the cells added in the list's order.
     pub(crate) fn from_list(cells: &[usize], hash: &[u64]) -> PySet {
         let mut s = PySet::new();
-        for &c in cells {
-            s.add(c, hash.get(c).copied().unwrap_or(0));
-        }
+        s.assign_list(cells, hash);
         s
     }
 
+    /// `self = set(list)`, reusing the allocations.
+    pub(crate) fn assign_list(&mut self, cells: &[usize], hash: &[u64]) {
+        self.table.clear();
+        self.table.resize(MIN_SIZE, 0);
+        self.fill = 0;
+        for &c in cells {
+            self.add(c, hash);
+        }
+    }
+
+    /// `self = other` (a copy), reusing the allocations.
+    pub(crate) fn assign(&mut self, other: &PySet) {
+        self.table.clone_from(&other.table);
+        self.fill = other.fill;
+    }
+
     /// `set_add_entry`.
-    pub(crate) fn add(&mut self, key: usize, hash: u64) {
+    pub(crate) fn add(&mut self, key: usize, hash: &[u64]) {
+        let h = hash.get(key).copied().unwrap_or(0);
+        let slot = key as u32 + 1;
         let mask = self.mask();
-        let mut i = (hash as usize) & mask;
-        let mut perturb = hash;
+        let mut i = (h as usize) & mask;
+        let mut perturb = h;
         loop {
             let probes = if i + LINEAR_PROBES <= mask {
                 LINEAR_PROBES
@@ -64,20 +92,20 @@ impl PySet {
                 0
             };
             for j in i..=i + probes {
-                match self.table.get(j).copied().flatten() {
-                    None => {
+                match self.table.get(j).copied() {
+                    Some(0) => {
                         if let Some(e) = self.table.get_mut(j) {
-                            *e = Some((hash, key));
+                            *e = slot;
                         }
                         self.fill += 1;
                         if self.fill * 5 >= mask * 3 {
                             let used = self.fill;
-                            self.resize(if used > 50_000 { used * 2 } else { used * 4 });
+                            self.resize(if used > 50_000 { used * 2 } else { used * 4 }, hash);
                         }
                         return;
                     }
-                    Some((h, k)) if h == hash && k == key => return,
-                    Some(_) => {}
+                    Some(k) if k == slot => return,
+                    _ => {}
                 }
             }
             perturb >>= 5;
@@ -90,19 +118,19 @@ impl PySet {
     }
 
     /// `set_insert_clean` into `table` (no duplicates, no dummies).
-    fn insert_clean(table: &mut [Option<(u64, usize)>], key: usize, hash: u64) {
+    fn insert_clean(table: &mut [u32], slot: u32, h: u64) {
         let mask = table.len() - 1;
-        let mut i = (hash as usize) & mask;
-        let mut perturb = hash;
+        let mut i = (h as usize) & mask;
+        let mut perturb = h;
         loop {
             let last = if i + LINEAR_PROBES <= mask {
                 i + LINEAR_PROBES
             } else {
                 i
             };
-            for j in i..=last {
-                if let Some(e @ None) = table.get_mut(j) {
-                    *e = Some((hash, key));
+            if let Some(run) = table.get_mut(i..=last) {
+                if let Some(e) = run.iter_mut().find(|e| **e == 0) {
+                    *e = slot;
                     return;
                 }
             }
@@ -117,52 +145,77 @@ impl PySet {
 
     /// `set_table_resize`: the smallest power of two above `min_used`, entries reinserted in
     /// slot order.
-    fn resize(&mut self, min_used: usize) {
+    fn resize(&mut self, min_used: usize, hash: &[u64]) {
         let mut size = MIN_SIZE;
         while size <= min_used {
             size <<= 1;
         }
-        let old = std::mem::replace(&mut self.table, vec![None; size]);
-        for (h, k) in old.into_iter().flatten() {
-            Self::insert_clean(&mut self.table, k, h);
+        std::mem::swap(&mut self.table, &mut self.spare);
+        self.table.clear();
+        self.table.resize(size, 0);
+        for &slot in self.spare.iter().filter(|&&s| s != 0) {
+            let h = hash.get(slot as usize - 1).copied().unwrap_or(0);
+            Self::insert_clean(&mut self.table, slot, h);
         }
     }
 
     /// `self |= other` (`set_merge`).
-    pub(crate) fn merge(&mut self, other: &PySet) {
+    pub(crate) fn merge(&mut self, other: &PySet, hash: &[u64]) {
         if other.fill == 0 {
             return;
         }
         if (self.fill + other.fill) * 5 >= self.mask() * 3 {
-            self.resize((self.fill + other.fill) * 2);
+            self.resize((self.fill + other.fill) * 2, hash);
         }
         if self.fill == 0 {
             if self.table.len() == other.table.len() {
-                self.table.clone_from(&other.table);
+                self.table.copy_from_slice(&other.table);
             } else {
-                for &(h, k) in other.table.iter().flatten() {
-                    Self::insert_clean(&mut self.table, k, h);
+                for &slot in other.table.iter().filter(|&&s| s != 0) {
+                    let h = hash.get(slot as usize - 1).copied().unwrap_or(0);
+                    Self::insert_clean(&mut self.table, slot, h);
                 }
             }
             self.fill = other.fill;
             return;
         }
-        for &(h, k) in other.table.iter().flatten() {
-            self.add(k, h);
+        for &slot in other.table.iter().filter(|&&s| s != 0) {
+            self.add(slot as usize - 1, hash);
         }
     }
 
     /// `set | other`: a copy of `self` (merged into an empty set), then `other` merged.
-    pub(crate) fn union(&self, other: &PySet) -> PySet {
+    pub(crate) fn union(&self, other: &PySet, hash: &[u64]) -> PySet {
         let mut s = PySet::new();
-        s.merge(self);
-        s.merge(other);
+        s.merge(self, hash);
+        s.merge(other, hash);
         s
+    }
+
+    /// The cells in slot order (`list(set)` is these).
+    pub(crate) fn iter(&self) -> impl Iterator<Item = usize> + '_ {
+        self.table
+            .iter()
+            .filter(|&&s| s != 0)
+            .map(|&s| s as usize - 1)
     }
 
     /// `list(set)`: the cells in slot order.
     pub(crate) fn to_list(&self) -> Vec<usize> {
-        self.table.iter().flatten().map(|&(_, k)| k).collect()
+        let mut v = Vec::with_capacity(self.fill);
+        self.write_list(&mut v);
+        v
+    }
+
+    /// `out = list(set)`, reusing `out`'s allocation.
+    pub(crate) fn write_list(&self, out: &mut Vec<usize>) {
+        out.clear();
+        out.extend(self.iter());
+    }
+
+    /// `list(set) == list`, without building the list.
+    pub(crate) fn lists_as(&self, list: &[usize]) -> bool {
+        self.fill == list.len() && self.iter().eq(list.iter().copied())
     }
 }
 
@@ -231,12 +284,12 @@ mod tests {
             .collect();
         assert_eq!(PySet::from_list(&c1, &hashes).to_list(), parsed[0]);
         let mut a = PySet::from_list(&c1, &hashes);
-        a.merge(&PySet::from_list(&c2, &hashes));
+        a.merge(&PySet::from_list(&c2, &hashes), &hashes);
         assert_eq!(a.to_list(), parsed[1]);
         let mut b = PySet::from_list(&c2[..3], &hashes);
-        b.merge(&PySet::from_list(&c1, &hashes));
+        b.merge(&PySet::from_list(&c1, &hashes), &hashes);
         assert_eq!(b.to_list(), parsed[2]);
-        let u = PySet::from_list(&c1, &hashes).union(&PySet::from_list(&c2[..4], &hashes));
+        let u = PySet::from_list(&c1, &hashes).union(&PySet::from_list(&c2[..4], &hashes), &hashes);
         assert_eq!(u.to_list(), parsed[3]);
     }
 }

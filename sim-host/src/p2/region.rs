@@ -79,6 +79,7 @@ pub(crate) fn merge_regions(
     // its list as it was, keeps it without the set operations.
     team.build_sets();
     let mut key: Vec<u64> = Vec::new();
+    let mut set = PySet::new();
     for a in 0..n {
         key.clear();
         key.push(team.version(a));
@@ -96,25 +97,27 @@ pub(crate) fn merge_regions(
         if memo.get(a).is_some_and(|m| *m == key) {
             continue;
         }
-        let Some(mut set) = team.cached_set(a).cloned() else {
+        let Some(own) = team.cached_set(a) else {
             continue;
         };
+        set.assign(own);
         for q in cliques.iter().filter(|q| q.contains(&a)) {
             for &b in q {
                 if a != b {
                     if let Some(other) = team.cached_set(b) {
-                        set.merge(other);
+                        set.merge(other, &team.hash);
                     }
                 }
             }
         }
-        let list = set.to_list();
-        if team.region_order(a) == list.as_slice() {
+        if set.lists_as(team.region_order(a)) {
+            // Unchanged: remembered, nothing to set.
             if let Some(m) = memo.get_mut(a) {
                 m.clone_from(&key);
             }
+            continue;
         }
-        pending.push((a, list));
+        pending.push((a, set.to_list()));
     }
     for (k, list) in pending.drain(..) {
         team.set_region_list(k, list);
@@ -171,7 +174,7 @@ pub(crate) fn reassign_regions(
                 .filter(|&x| cells.get(x) == Some(&true))
                 .collect();
             let u = PySet::from_list(team.region_order(k), &team.hash)
-                .union(&PySet::from_list(&new, &team.hash));
+                .union(&PySet::from_list(&new, &team.hash), &team.hash);
             team.set_region_list(k, u.to_list());
         } else {
             team.set_region(k, &cells);

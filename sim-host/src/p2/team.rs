@@ -25,7 +25,9 @@ pub(crate) struct Team {
     /// CPython's hash of every cell's `(row, col)` tuple (for the set order of merges).
     pub(crate) hash: Vec<u64>,
     /// `set(order[k])` of every robot, built when first needed after its region changed.
-    set_cache: Vec<Option<PySet>>,
+    set_cache: Vec<PySet>,
+    /// `set_cache[k]` is `set(order[k])` (not stale).
+    set_fresh: Vec<bool>,
     /// `list(set(order[k])) == order[k]`, known once `set_cache[k]` is built.
     fixed: Vec<bool>,
     /// A number that changes whenever robot `k`'s listed region does.
@@ -57,7 +59,8 @@ impl Team {
             goal: starts.to_vec(),
             region: vec![false; n * len],
             order: vec![Vec::new(); n],
-            set_cache: vec![None; n],
+            set_cache: vec![PySet::new(); n],
+            set_fresh: vec![false; n],
             fixed: vec![false; n],
             version: (0..n as u64).collect(),
             next_version: n as u64,
@@ -115,8 +118,8 @@ impl Team {
             return;
         }
         self.regions_changed = true;
-        if let Some(c) = self.set_cache.get_mut(k) {
-            *c = None;
+        if let Some(c) = self.set_fresh.get_mut(k) {
+            *c = false;
         }
         if let Some(v) = self.version.get_mut(k) {
             *v = self.next_version;
@@ -139,24 +142,29 @@ impl Team {
     /// Builds `set(order[k])` for every robot whose cached set is stale.
     pub(crate) fn build_sets(&mut self) {
         for k in 0..self.n() {
-            if self.set_cache.get(k).is_some_and(Option::is_some) {
+            if self.set_fresh.get(k).copied().unwrap_or(true) {
                 continue;
             }
             let list = self.order.get(k).map_or(&[][..], Vec::as_slice);
-            let set = PySet::from_list(list, &self.hash);
-            let fixed = set.to_list() == list;
+            let Some(set) = self.set_cache.get_mut(k) else {
+                continue;
+            };
+            set.assign_list(list, &self.hash);
+            let fixed = set.lists_as(list);
             if let Some(f) = self.fixed.get_mut(k) {
                 *f = fixed;
             }
-            if let Some(c) = self.set_cache.get_mut(k) {
-                *c = Some(set);
+            if let Some(c) = self.set_fresh.get_mut(k) {
+                *c = true;
             }
         }
     }
 
     /// `set(order[k])`, as [`build_sets`](Self::build_sets) left it.
     pub(crate) fn cached_set(&self, k: usize) -> Option<&PySet> {
-        self.set_cache.get(k).and_then(Option::as_ref)
+        self.set_cache
+            .get(k)
+            .filter(|_| self.set_fresh.get(k).copied().unwrap_or(false))
     }
 
     /// `list(set(order[k])) == order[k]` (after [`build_sets`](Self::build_sets)).
