@@ -41,16 +41,36 @@ pub(crate) fn initial_regions(team: &mut Team, v0: &[i32]) {
     }
 }
 
+/// What [`merge_regions`] remembers between rounds: per robot, its last two merges' inputs
+/// (the versions of the lists it started from and merged, in order) and their results.
+#[derive(Debug, Default)]
+pub(crate) struct MergeMemo {
+    seen: Vec<[(Vec<u64>, Vec<usize>); 2]>,
+    /// Which of `seen[k]` is the older.
+    older: Vec<usize>,
+    key: Vec<u64>,
+    set: PySet,
+    pending: Vec<(usize, Vec<usize>)>,
+    /// Per robot: its merge is computed this round (not remembered).
+    todo: Vec<bool>,
+}
+
+impl MergeMemo {
+    pub(crate) fn new(n: usize) -> MergeMemo {
+        MergeMemo {
+            seen: (0..n).map(|_| Default::default()).collect(),
+            older: vec![0; n],
+            todo: vec![false; n],
+            ..MergeMemo::default()
+        }
+    }
+}
+
 /// Region merging: for each robot `i` a greedy clique (`i`, then every `j` in range of `i`
 /// and within range or at distance 0 of every member so far), duplicates dropped; every
 /// member of a clique adds the other members' regions as they were before this call. Then
 /// the observer's ownership map is recomputed.
-pub(crate) fn merge_regions(
-    team: &mut Team,
-    obs: &mut CentralObserver,
-    memo: &mut [Vec<u64>],
-    pending: &mut Vec<(usize, Vec<usize>)>,
-) {
+pub(crate) fn merge_regions(team: &mut Team, obs: &mut CentralObserver, memo: &mut MergeMemo) {
     let n = team.n();
     let mut cliques: Vec<Vec<usize>> = Vec::new();
     for i in 0..n {
@@ -74,13 +94,20 @@ pub(crate) fn merge_regions(
     }
     // The published code's sets, in CPython's order (Q2): a member starts from `set` of its
     // own old list, then `|=` the `set` of every other member's old list, clique by clique.
-    // The same inputs give the same list, so a robot whose inputs (the versions of the
-    // lists it starts from and merges, in order) are those of its last merge, which left
-    // its list as it was, keeps it without the set operations.
-    team.build_sets();
-    let mut key: Vec<u64> = Vec::new();
-    let mut set = PySet::new();
-    for a in 0..n {
+    // The same inputs give the same list (equal versions are equal lists), so a robot whose
+    // inputs are those of one of its last two merges gets that merge's result without the
+    // set operations, and one alone whose list is its set's keeps it.
+    let MergeMemo {
+        seen,
+        older,
+        key,
+        set,
+        pending,
+        todo,
+    } = memo;
+    todo.clear();
+    todo.resize(n, false);
+    let key_of = |team: &Team, key: &mut Vec<u64>, a: usize| {
         key.clear();
         key.push(team.version(a));
         for q in cliques.iter().filter(|q| q.contains(&a)) {
@@ -91,10 +118,41 @@ pub(crate) fn merge_regions(
                 }
             }
         }
-        if key.len() == 1 && team.is_fixed(a) {
+    };
+    for a in 0..n {
+        key_of(team, key, a);
+        if key.len() == 1 && team.is_fixed(a) == Some(true) {
             continue;
         }
-        if memo.get(a).is_some_and(|m| *m == key) {
+        let Some(s) = seen.get(a) else { continue };
+        if let Some((_, out)) = s.iter().find(|(k, _)| k == key) {
+            if out.as_slice() != team.region_order(a) {
+                pending.push((a, out.clone()));
+            }
+            continue;
+        }
+        if let Some(t) = todo.get_mut(a) {
+            *t = true;
+        }
+    }
+    // The sets the computed merges read: their own and their clique partners'.
+    for a in 0..n {
+        if todo.get(a) != Some(&true) {
+            continue;
+        }
+        team.build_set(a);
+        for q in cliques.iter().filter(|q| q.contains(&a)) {
+            for &b in q {
+                team.build_set(b);
+            }
+        }
+    }
+    for a in 0..n {
+        if todo.get(a) != Some(&true) {
+            continue;
+        }
+        key_of(team, key, a);
+        if key.len() == 1 && team.is_fixed(a) == Some(true) {
             continue;
         }
         let Some(own) = team.cached_set(a) else {
@@ -110,17 +168,20 @@ pub(crate) fn merge_regions(
                 }
             }
         }
-        if set.lists_as(team.region_order(a)) {
-            // Unchanged: remembered, nothing to set.
-            if let Some(m) = memo.get_mut(a) {
-                m.clone_from(&key);
-            }
+        let (Some(s), Some(o)) = (seen.get_mut(a), older.get_mut(a)) else {
             continue;
+        };
+        if let Some((k, out)) = s.get_mut(*o) {
+            k.clone_from(key);
+            set.write_list(out);
+            if out.as_slice() != team.region_order(a) {
+                pending.push((a, out.clone()));
+            }
         }
-        pending.push((a, set.to_list()));
+        *o = 1 - (*o).min(1);
     }
     for (k, list) in pending.drain(..) {
-        team.set_region_list(k, list);
+        team.set_region_list(k, &list);
     }
     if team.regions_changed {
         obs.set_owners(team);
@@ -175,7 +236,7 @@ pub(crate) fn reassign_regions(
                 .collect();
             let u = PySet::from_list(team.region_order(k), &team.hash)
                 .union(&PySet::from_list(&new, &team.hash), &team.hash);
-            team.set_region_list(k, u.to_list());
+            team.set_region_list(k, &u.to_list());
         } else {
             team.set_region(k, &cells);
         }

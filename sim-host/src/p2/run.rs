@@ -11,7 +11,7 @@ use super::goals::{Rule, Scratch, goal_phase};
 use super::grid::{AGENT, LEX, SNEW, WALL};
 use super::hedac;
 use super::observer::CentralObserver;
-use super::region::{initial_regions, merge_regions, reassign_regions, voronoi};
+use super::region::{MergeMemo, initial_regions, merge_regions, reassign_regions, voronoi};
 use super::team::Team;
 use super::{P2Stop, Tally};
 
@@ -33,9 +33,8 @@ pub(crate) fn run(
     for k in 0..n {
         team.close_ring(k);
     }
-    let mut memo = vec![Vec::new(); n];
-    let mut pending = Vec::new();
-    merge_regions(team, &mut obs, &mut memo, &mut pending);
+    let mut memo = MergeMemo::new(n);
+    merge_regions(team, &mut obs, &mut memo);
     let mut t = Tally {
         pairs: team.broadcast(),
         ..Tally::default()
@@ -98,7 +97,7 @@ pub(crate) fn run(
             t.pairs += team.broadcast();
             obs.observe_sensed(team, k);
         }
-        merge_regions(team, &mut obs, &mut memo, &mut pending);
+        merge_regions(team, &mut obs, &mut memo);
         reassign_regions(team, &obs, is_hedac, &mut s.search);
         if is_hedac {
             if standstills == n {

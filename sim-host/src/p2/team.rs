@@ -5,6 +5,31 @@
 use super::grid::{AGENT, Dims, FREE, UNKNOWN, WALL, sense};
 use super::pyset::PySet;
 
+/// One listed region of a robot with its CPython set, built when first needed.
+#[derive(Clone, Debug)]
+struct Listed {
+    list: Vec<usize>,
+    /// A number no other list of this run had (equal versions, equal lists).
+    version: u64,
+    set: PySet,
+    /// `set` is `set(list)`.
+    fresh: bool,
+    /// `list(set(list)) == list`, known once `fresh`.
+    fixed: bool,
+}
+
+impl Listed {
+    fn new(version: u64) -> Listed {
+        Listed {
+            list: Vec::new(),
+            version,
+            set: PySet::new(),
+            fresh: false,
+            fixed: false,
+        }
+    }
+}
+
 /// The robots' own state: nothing here is central.
 #[derive(Clone, Debug)]
 pub(crate) struct Team {
@@ -20,18 +45,13 @@ pub(crate) struct Team {
     pub(crate) goal: Vec<usize>,
     /// Every robot's region as membership, `n` x `dims.len()`.
     region: Vec<bool>,
-    /// Every robot's region as the published code lists it (the order breaks ties).
-    order: Vec<Vec<usize>>,
+    /// Every robot's region as the published code lists it (the order breaks ties): its
+    /// current list and the one before it, each with its set.
+    lists: Vec<[Listed; 2]>,
+    /// Which of `lists[k]` is current.
+    cur: Vec<usize>,
     /// CPython's hash of every cell's `(row, col)` tuple (for the set order of merges).
     pub(crate) hash: Vec<u64>,
-    /// `set(order[k])` of every robot, built when first needed after its region changed.
-    set_cache: Vec<PySet>,
-    /// `set_cache[k]` is `set(order[k])` (not stale).
-    set_fresh: Vec<bool>,
-    /// `list(set(order[k])) == order[k]`, known once `set_cache[k]` is built.
-    fixed: Vec<bool>,
-    /// A number that changes whenever robot `k`'s listed region does.
-    version: Vec<u64>,
     next_version: u64,
     /// Some region changed since the observer's ownership map was last rebuilt.
     pub(crate) regions_changed: bool,
@@ -58,12 +78,11 @@ impl Team {
             maps: vec![UNKNOWN; n * len],
             goal: starts.to_vec(),
             region: vec![false; n * len],
-            order: vec![Vec::new(); n],
-            set_cache: vec![PySet::new(); n],
-            set_fresh: vec![false; n],
-            fixed: vec![false; n],
-            version: (0..n as u64).collect(),
-            next_version: n as u64,
+            lists: (0..n as u64)
+                .map(|k| [Listed::new(2 * k), Listed::new(2 * k + 1)])
+                .collect(),
+            cur: vec![0; n],
+            next_version: 2 * n as u64,
             regions_changed: true,
             hash: (0..len)
                 .map(|i| {
@@ -99,9 +118,14 @@ impl Team {
         self.region.get(k * len..(k + 1) * len).unwrap_or(&[])
     }
 
+    fn listed(&self, k: usize) -> Option<&Listed> {
+        let c = self.cur.get(k).copied().unwrap_or(0);
+        self.lists.get(k).and_then(|l| l.get(c))
+    }
+
     /// Robot `k`'s region in its listed order.
     pub(crate) fn region_order(&self, k: usize) -> &[usize] {
-        self.order.get(k).map_or(&[], Vec::as_slice)
+        self.listed(k).map_or(&[], |l| l.list.as_slice())
     }
 
     /// Sets robot `k`'s region to `cells` (membership), listed row-major.
@@ -109,72 +133,69 @@ impl Team {
         let list: Vec<usize> = (0..cells.len())
             .filter(|&x| cells.get(x) == Some(&true))
             .collect();
-        self.set_region_list(k, list);
+        self.set_region_list(k, &list);
     }
 
-    /// Sets robot `k`'s region to the cells of `list`, in that order.
-    pub(crate) fn set_region_list(&mut self, k: usize, list: Vec<usize>) {
-        if self.order.get(k) == Some(&list) {
+    /// Sets robot `k`'s region to the cells of `list`, in that order. A list equal to the
+    /// one before the current one gets that one's version and set back (regions merged
+    /// round after round often alternate between two orders).
+    pub(crate) fn set_region_list(&mut self, k: usize, list: &[usize]) {
+        if self.region_order(k) == list {
             return;
         }
         self.regions_changed = true;
-        if let Some(c) = self.set_fresh.get_mut(k) {
-            *c = false;
+        let c = self.cur.get(k).copied().unwrap_or(0);
+        let other = 1 - c.min(1);
+        let next = &mut self.next_version;
+        if let Some(slot) = self.lists.get_mut(k).and_then(|l| l.get_mut(other)) {
+            if slot.list != list {
+                slot.list.clear();
+                slot.list.extend_from_slice(list);
+                slot.version = *next;
+                *next += 1;
+                slot.fresh = false;
+            }
         }
-        if let Some(v) = self.version.get_mut(k) {
-            *v = self.next_version;
-            self.next_version += 1;
+        if let Some(cur) = self.cur.get_mut(k) {
+            *cur = other;
         }
         let len = self.dims.len();
         if let Some(r) = self.region.get_mut(k * len..(k + 1) * len) {
             r.fill(false);
-            for &x in &list {
+            for &x in list {
                 if let Some(b) = r.get_mut(x) {
                     *b = true;
                 }
             }
         }
-        if let Some(o) = self.order.get_mut(k) {
-            *o = list;
-        }
     }
 
-    /// Builds `set(order[k])` for every robot whose cached set is stale.
-    pub(crate) fn build_sets(&mut self) {
-        for k in 0..self.n() {
-            if self.set_fresh.get(k).copied().unwrap_or(true) {
-                continue;
-            }
-            let list = self.order.get(k).map_or(&[][..], Vec::as_slice);
-            let Some(set) = self.set_cache.get_mut(k) else {
-                continue;
-            };
-            set.assign_list(list, &self.hash);
-            let fixed = set.lists_as(list);
-            if let Some(f) = self.fixed.get_mut(k) {
-                *f = fixed;
-            }
-            if let Some(c) = self.set_fresh.get_mut(k) {
-                *c = true;
+    /// Builds `set(list)` of robot `k`'s current list if it is stale.
+    pub(crate) fn build_set(&mut self, k: usize) {
+        let c = self.cur.get(k).copied().unwrap_or(0);
+        let hash = &self.hash;
+        if let Some(l) = self.lists.get_mut(k).and_then(|l| l.get_mut(c)) {
+            if !l.fresh {
+                l.set.assign_list(&l.list, hash);
+                l.fixed = l.set.lists_as(&l.list);
+                l.fresh = true;
             }
         }
     }
 
-    /// `set(order[k])`, as [`build_sets`](Self::build_sets) left it.
+    /// `set(list)` of robot `k`'s current list, if built.
     pub(crate) fn cached_set(&self, k: usize) -> Option<&PySet> {
-        self.set_cache
-            .get(k)
-            .filter(|_| self.set_fresh.get(k).copied().unwrap_or(false))
+        self.listed(k).filter(|l| l.fresh).map(|l| &l.set)
     }
 
-    /// `list(set(order[k])) == order[k]` (after [`build_sets`](Self::build_sets)).
-    pub(crate) fn is_fixed(&self, k: usize) -> bool {
-        self.fixed.get(k).copied().unwrap_or(false)
+    /// `list(set(list)) == list` for robot `k`'s current list; `None` until its set is built.
+    pub(crate) fn is_fixed(&self, k: usize) -> Option<bool> {
+        self.listed(k).filter(|l| l.fresh).map(|l| l.fixed)
     }
 
-    /// The version of robot `k`'s listed region.
+    /// The version of robot `k`'s listed region: equal versions, equal lists.
     pub(crate) fn version(&self, k: usize) -> u64 {
-        self.version.get(k).copied().unwrap_or(u64::MAX)
+        self.listed(k).map_or(u64::MAX, |l| l.version)
     }
 
     pub(crate) fn visits(&self, k: usize) -> &[u32] {
