@@ -23,6 +23,12 @@ pub(crate) struct Rule {
 pub(crate) struct Scratch {
     pub(crate) search: Search,
     per_entry: Vec<Vec<u32>>,
+    /// The group's merged map.
+    merged: Vec<u8>,
+    group: Vec<usize>,
+    /// cu_new's unknown cells still to hand out, and an entry's candidates.
+    in_u: Vec<bool>,
+    cand: Vec<usize>,
 }
 
 /// Planning grid: `Unknown` and `Free` passable.
@@ -33,10 +39,13 @@ fn plan_pass(g: &[u8]) -> impl Fn(usize) -> bool + '_ {
 /// The goal phase: every robot leads its group in index order.
 pub(crate) fn goal_phase(team: &mut Team, rule: &Rule, initial: bool, s: &mut Scratch) {
     let n = team.n();
+    let mut group = std::mem::take(&mut s.group);
+    let mut g = std::mem::take(&mut s.merged);
     for i in 0..n {
-        let mut group = vec![i];
+        group.clear();
+        group.push(i);
         group.extend((0..n).filter(|&j| team.distance(i, j) <= team.range));
-        let g = team.group_merge(&group);
+        team.group_merge_into(&group, &mut g);
         if g.contains(&UNKNOWN) {
             match rule.kind {
                 MethodKind::CuNew => cu_new(team, &group, &g, rule.lambda_new, initial, s),
@@ -50,6 +59,8 @@ pub(crate) fn goal_phase(team: &mut Team, rule: &Rule, initial: bool, s: &mut Sc
             *f = true;
         }
     }
+    s.group = group;
+    s.merged = g;
 }
 
 /// An entry is skipped when its robot led an earlier group, or (after the first phase) its
@@ -158,7 +169,9 @@ fn one_by_one(
 fn cu_new(team: &mut Team, group: &[usize], g: &[u8], lambda: f64, initial: bool, s: &mut Scratch) {
     let dims = team.dims;
     let range = team.view_range;
-    let mut in_u: Vec<bool> = g.iter().map(|&v| v == UNKNOWN).collect();
+    let mut in_u = std::mem::take(&mut s.in_u);
+    in_u.clear();
+    in_u.extend(g.iter().map(|&v| v == UNKNOWN));
     let mut u_len = in_u.iter().filter(|&&b| b).count();
     let l = group.len();
     if u_len >= l {
@@ -174,26 +187,27 @@ fn cu_new(team: &mut Team, group: &[usize], g: &[u8], lambda: f64, initial: bool
         }
     }
     let exclusive = u_len >= l;
-    let mut cands: Vec<Vec<usize>> = group
-        .iter()
-        .map(|&m| {
-            region_unknown(team, g, m)
-                .into_iter()
-                .filter(|&x| in_u.get(x) == Some(&true))
-                .collect()
-        })
-        .collect();
+    // An entry's candidates: `K_m` (its region's cells in order, unknown in `g`, not its
+    // own cell) still in `in_u`; read when the entry comes (the cells handed out before it
+    // are out of `in_u` and so out of its list, as the published code removes them).
+    let mut cand = std::mem::take(&mut s.cand);
     let positions: Vec<usize> = group
         .iter()
         .filter_map(|&e| team.pos.get(e).copied())
         .collect();
     let area = std::f64::consts::PI * f64::from(range) * f64::from(range);
-    for (e, &m) in group.iter().enumerate() {
+    for &m in group {
         if skipped(team, g, m, initial) {
             continue;
         }
         let at = team.pos.get(m).copied().unwrap_or(0);
-        let Some(cand) = cands.get(e) else { continue };
+        cand.clear();
+        cand.extend(
+            team.region_order(m)
+                .iter()
+                .copied()
+                .filter(|&x| x != at && in_u.get(x) == Some(&true)),
+        );
         if cand.is_empty() {
             set_goal(team, m, at);
             continue;
@@ -268,15 +282,14 @@ fn cu_new(team: &mut Team, group: &[usize], g: &[u8], lambda: f64, initial: bool
         };
         set_goal(team, m, choice);
         if exclusive {
-            for c in &mut cands {
-                c.retain(|&x| x != choice);
-            }
-            // Kept in step with the candidate lists (the searches' targets).
+            // Out of every later entry's candidates (and the searches' targets).
             if let Some(b) = in_u.get_mut(choice) {
                 *b = false;
             }
         }
     }
+    s.in_u = in_u;
+    s.cand = cand;
 }
 
 /// cu_bso (`bso`) and flood_fill: every unflagged entry reassigned on costs with agents not

@@ -303,19 +303,35 @@ impl Team {
     /// A goal group's merge `[FREE]`: the union of the members' maps (ring `Wall`, `Agent`
     /// read as `Free`), `Agent` at exactly the members' cells, written into every member's
     /// map. Returns the merged map.
+    #[cfg(test)]
     pub(crate) fn group_merge(&mut self, members: &[usize]) -> Vec<u8> {
+        let mut g = Vec::new();
+        self.group_merge_into(members, &mut g);
+        g
+    }
+
+    /// [`group_merge`](Self::group_merge) into `g` (its allocation reused).
+    pub(crate) fn group_merge_into(&mut self, members: &[usize], g: &mut Vec<u8>) {
         let dims = self.dims;
-        let mut g = vec![UNKNOWN; dims.len()];
-        union_into(&mut g, dims, members.iter().map(|&k| self.map(k)));
+        g.clear();
+        g.resize(dims.len(), UNKNOWN);
+        union_into(g, dims, members.iter().map(|&k| self.map(k)));
         for &k in members {
             if let Some(v) = self.pos.get(k).and_then(|&p| g.get_mut(p)) {
                 *v = AGENT;
             }
         }
+        let len = dims.len();
+        let mut last = usize::MAX;
         for &k in members {
-            self.map_mut(k).copy_from_slice(&g);
+            // The leader is listed twice: its map is written once.
+            if k != last {
+                if let Some(m) = self.maps.get_mut(k * len..(k + 1) * len) {
+                    m.copy_from_slice(g);
+                }
+            }
+            last = k;
         }
-        g
     }
 }
 
@@ -323,15 +339,29 @@ impl Team {
 /// `Free`); `out` is all `Unknown` on entry.
 pub(crate) fn union_into<'a>(out: &mut [u8], dims: Dims, maps: impl Iterator<Item = &'a [u8]>) {
     for m in maps {
+        // Unconditional stores, so that the loop runs on whole vectors.
         for (o, &v) in out.iter_mut().zip(m) {
-            if *o == UNKNOWN {
-                *o = if v == AGENT { FREE } else { v };
-            }
+            let v = if v == AGENT { FREE } else { v };
+            *o = if *o == UNKNOWN { v } else { *o };
         }
     }
-    for (i, o) in out.iter_mut().enumerate() {
-        if dims.on_ring(i) {
-            *o = WALL;
+    ring_walls(out, dims);
+}
+
+/// Writes `Wall` on the ring of `out` (row 0, the last row, column 0, the last column).
+pub(crate) fn ring_walls(out: &mut [u8], dims: Dims) {
+    let (rows, cols) = (dims.rows, dims.cols);
+    if let Some(top) = out.get_mut(..cols) {
+        top.fill(WALL);
+    }
+    if let Some(bottom) = out.get_mut((rows.saturating_sub(1)) * cols..rows * cols) {
+        bottom.fill(WALL);
+    }
+    for r in 1..rows.saturating_sub(1) {
+        for c in [r * cols, r * cols + cols - 1] {
+            if let Some(v) = out.get_mut(c) {
+                *v = WALL;
+            }
         }
     }
 }
