@@ -5,6 +5,31 @@
 use super::grid::{AGENT, Dims, FREE, UNKNOWN, WALL, sense};
 use super::pyset::PySet;
 
+/// One listed region of a robot with its CPython set, built when first needed.
+#[derive(Clone, Debug)]
+struct Listed {
+    list: Vec<usize>,
+    /// A number no other list of this run had (equal versions, equal lists).
+    version: u64,
+    set: PySet,
+    /// `set` is `set(list)`.
+    fresh: bool,
+    /// `list(set(list)) == list`, known once `fresh`.
+    fixed: bool,
+}
+
+impl Listed {
+    fn new(version: u64) -> Listed {
+        Listed {
+            list: Vec::new(),
+            version,
+            set: PySet::new(),
+            fresh: false,
+            fixed: false,
+        }
+    }
+}
+
 /// The robots' own state: nothing here is central.
 #[derive(Clone, Debug)]
 pub(crate) struct Team {
@@ -20,16 +45,13 @@ pub(crate) struct Team {
     pub(crate) goal: Vec<usize>,
     /// Every robot's region as membership, `n` x `dims.len()`.
     region: Vec<bool>,
-    /// Every robot's region as the published code lists it (the order breaks ties).
-    order: Vec<Vec<usize>>,
+    /// Every robot's region as the published code lists it (the order breaks ties): its
+    /// current list and the one before it, each with its set.
+    lists: Vec<[Listed; 2]>,
+    /// Which of `lists[k]` is current.
+    cur: Vec<usize>,
     /// CPython's hash of every cell's `(row, col)` tuple (for the set order of merges).
     pub(crate) hash: Vec<u64>,
-    /// `set(order[k])` of every robot, built when first needed after its region changed.
-    set_cache: Vec<Option<PySet>>,
-    /// `list(set(order[k])) == order[k]`, known once `set_cache[k]` is built.
-    fixed: Vec<bool>,
-    /// A number that changes whenever robot `k`'s listed region does.
-    version: Vec<u64>,
     next_version: u64,
     /// Some region changed since the observer's ownership map was last rebuilt.
     pub(crate) regions_changed: bool,
@@ -56,11 +78,11 @@ impl Team {
             maps: vec![UNKNOWN; n * len],
             goal: starts.to_vec(),
             region: vec![false; n * len],
-            order: vec![Vec::new(); n],
-            set_cache: vec![None; n],
-            fixed: vec![false; n],
-            version: (0..n as u64).collect(),
-            next_version: n as u64,
+            lists: (0..n as u64)
+                .map(|k| [Listed::new(2 * k), Listed::new(2 * k + 1)])
+                .collect(),
+            cur: vec![0; n],
+            next_version: 2 * n as u64,
             regions_changed: true,
             hash: (0..len)
                 .map(|i| {
@@ -96,9 +118,14 @@ impl Team {
         self.region.get(k * len..(k + 1) * len).unwrap_or(&[])
     }
 
+    fn listed(&self, k: usize) -> Option<&Listed> {
+        let c = self.cur.get(k).copied().unwrap_or(0);
+        self.lists.get(k).and_then(|l| l.get(c))
+    }
+
     /// Robot `k`'s region in its listed order.
     pub(crate) fn region_order(&self, k: usize) -> &[usize] {
-        self.order.get(k).map_or(&[], Vec::as_slice)
+        self.listed(k).map_or(&[], |l| l.list.as_slice())
     }
 
     /// Sets robot `k`'s region to `cells` (membership), listed row-major.
@@ -106,67 +133,69 @@ impl Team {
         let list: Vec<usize> = (0..cells.len())
             .filter(|&x| cells.get(x) == Some(&true))
             .collect();
-        self.set_region_list(k, list);
+        self.set_region_list(k, &list);
     }
 
-    /// Sets robot `k`'s region to the cells of `list`, in that order.
-    pub(crate) fn set_region_list(&mut self, k: usize, list: Vec<usize>) {
-        if self.order.get(k) == Some(&list) {
+    /// Sets robot `k`'s region to the cells of `list`, in that order. A list equal to the
+    /// one before the current one gets that one's version and set back (regions merged
+    /// round after round often alternate between two orders).
+    pub(crate) fn set_region_list(&mut self, k: usize, list: &[usize]) {
+        if self.region_order(k) == list {
             return;
         }
         self.regions_changed = true;
-        if let Some(c) = self.set_cache.get_mut(k) {
-            *c = None;
+        let c = self.cur.get(k).copied().unwrap_or(0);
+        let other = 1 - c.min(1);
+        let next = &mut self.next_version;
+        if let Some(slot) = self.lists.get_mut(k).and_then(|l| l.get_mut(other)) {
+            if slot.list != list {
+                slot.list.clear();
+                slot.list.extend_from_slice(list);
+                slot.version = *next;
+                *next += 1;
+                slot.fresh = false;
+            }
         }
-        if let Some(v) = self.version.get_mut(k) {
-            *v = self.next_version;
-            self.next_version += 1;
+        if let Some(cur) = self.cur.get_mut(k) {
+            *cur = other;
         }
         let len = self.dims.len();
         if let Some(r) = self.region.get_mut(k * len..(k + 1) * len) {
             r.fill(false);
-            for &x in &list {
+            for &x in list {
                 if let Some(b) = r.get_mut(x) {
                     *b = true;
                 }
             }
         }
-        if let Some(o) = self.order.get_mut(k) {
-            *o = list;
-        }
     }
 
-    /// Builds `set(order[k])` for every robot whose cached set is stale.
-    pub(crate) fn build_sets(&mut self) {
-        for k in 0..self.n() {
-            if self.set_cache.get(k).is_some_and(Option::is_some) {
-                continue;
-            }
-            let list = self.order.get(k).map_or(&[][..], Vec::as_slice);
-            let set = PySet::from_list(list, &self.hash);
-            let fixed = set.to_list() == list;
-            if let Some(f) = self.fixed.get_mut(k) {
-                *f = fixed;
-            }
-            if let Some(c) = self.set_cache.get_mut(k) {
-                *c = Some(set);
+    /// Builds `set(list)` of robot `k`'s current list if it is stale.
+    pub(crate) fn build_set(&mut self, k: usize) {
+        let c = self.cur.get(k).copied().unwrap_or(0);
+        let hash = &self.hash;
+        if let Some(l) = self.lists.get_mut(k).and_then(|l| l.get_mut(c)) {
+            if !l.fresh {
+                l.set.assign_list(&l.list, hash);
+                l.fixed = l.set.lists_as(&l.list);
+                l.fresh = true;
             }
         }
     }
 
-    /// `set(order[k])`, as [`build_sets`](Self::build_sets) left it.
+    /// `set(list)` of robot `k`'s current list, if built.
     pub(crate) fn cached_set(&self, k: usize) -> Option<&PySet> {
-        self.set_cache.get(k).and_then(Option::as_ref)
+        self.listed(k).filter(|l| l.fresh).map(|l| &l.set)
     }
 
-    /// `list(set(order[k])) == order[k]` (after [`build_sets`](Self::build_sets)).
-    pub(crate) fn is_fixed(&self, k: usize) -> bool {
-        self.fixed.get(k).copied().unwrap_or(false)
+    /// `list(set(list)) == list` for robot `k`'s current list; `None` until its set is built.
+    pub(crate) fn is_fixed(&self, k: usize) -> Option<bool> {
+        self.listed(k).filter(|l| l.fresh).map(|l| l.fixed)
     }
 
-    /// The version of robot `k`'s listed region.
+    /// The version of robot `k`'s listed region: equal versions, equal lists.
     pub(crate) fn version(&self, k: usize) -> u64 {
-        self.version.get(k).copied().unwrap_or(u64::MAX)
+        self.listed(k).map_or(u64::MAX, |l| l.version)
     }
 
     pub(crate) fn visits(&self, k: usize) -> &[u32] {
@@ -274,19 +303,35 @@ impl Team {
     /// A goal group's merge `[FREE]`: the union of the members' maps (ring `Wall`, `Agent`
     /// read as `Free`), `Agent` at exactly the members' cells, written into every member's
     /// map. Returns the merged map.
+    #[cfg(test)]
     pub(crate) fn group_merge(&mut self, members: &[usize]) -> Vec<u8> {
+        let mut g = Vec::new();
+        self.group_merge_into(members, &mut g);
+        g
+    }
+
+    /// [`group_merge`](Self::group_merge) into `g` (its allocation reused).
+    pub(crate) fn group_merge_into(&mut self, members: &[usize], g: &mut Vec<u8>) {
         let dims = self.dims;
-        let mut g = vec![UNKNOWN; dims.len()];
-        union_into(&mut g, dims, members.iter().map(|&k| self.map(k)));
+        g.clear();
+        g.resize(dims.len(), UNKNOWN);
+        union_into(g, dims, members.iter().map(|&k| self.map(k)));
         for &k in members {
             if let Some(v) = self.pos.get(k).and_then(|&p| g.get_mut(p)) {
                 *v = AGENT;
             }
         }
+        let len = dims.len();
+        let mut last = usize::MAX;
         for &k in members {
-            self.map_mut(k).copy_from_slice(&g);
+            // The leader is listed twice: its map is written once.
+            if k != last {
+                if let Some(m) = self.maps.get_mut(k * len..(k + 1) * len) {
+                    m.copy_from_slice(g);
+                }
+            }
+            last = k;
         }
-        g
     }
 }
 
@@ -294,15 +339,29 @@ impl Team {
 /// `Free`); `out` is all `Unknown` on entry.
 pub(crate) fn union_into<'a>(out: &mut [u8], dims: Dims, maps: impl Iterator<Item = &'a [u8]>) {
     for m in maps {
+        // Unconditional stores, so that the loop runs on whole vectors.
         for (o, &v) in out.iter_mut().zip(m) {
-            if *o == UNKNOWN {
-                *o = if v == AGENT { FREE } else { v };
-            }
+            let v = if v == AGENT { FREE } else { v };
+            *o = if *o == UNKNOWN { v } else { *o };
         }
     }
-    for (i, o) in out.iter_mut().enumerate() {
-        if dims.on_ring(i) {
-            *o = WALL;
+    ring_walls(out, dims);
+}
+
+/// Writes `Wall` on the ring of `out` (row 0, the last row, column 0, the last column).
+pub(crate) fn ring_walls(out: &mut [u8], dims: Dims) {
+    let (rows, cols) = (dims.rows, dims.cols);
+    if let Some(top) = out.get_mut(..cols) {
+        top.fill(WALL);
+    }
+    if let Some(bottom) = out.get_mut((rows.saturating_sub(1)) * cols..rows * cols) {
+        bottom.fill(WALL);
+    }
+    for r in 1..rows.saturating_sub(1) {
+        for c in [r * cols, r * cols + cols - 1] {
+            if let Some(v) = out.get_mut(c) {
+                *v = WALL;
+            }
         }
     }
 }
