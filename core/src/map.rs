@@ -226,9 +226,12 @@ impl KnownMapView {
         was_unknown
     }
 
-    /// [`learn`](Self::learn) for a caller that knows whether `c` lies on the ring.
+    /// [`learn`](Self::learn) without its result, for sensing: the same change to the map,
+    /// with the ring looked up only for a known wall learned free. A ring cell is known from
+    /// [`reset`](Self::reset) on and no operation forgets a cell, so a cell that was unknown
+    /// is interior: no division for its row and column on the common path.
     #[inline]
-    pub(crate) fn learn_on(&mut self, c: Cell, ring: bool, t: Terrain) {
+    pub(crate) fn learn_sensed(&mut self, c: Cell, t: Terrain) {
         if c.index() >= self.dims.len() {
             return;
         }
@@ -240,10 +243,10 @@ impl KnownMapView {
         let wall_to_free = *b & WALL != 0 && t == Terrain::Free;
         *b = (*b & AGENT) | KNOWN | if t == Terrain::Wall { WALL } else { 0 };
         self.presumed -= u16::from(was_presumed);
-        if was_unknown && !ring {
-            self.unknown_interior -= 1;
-        }
-        if wall_to_free && ring {
+        // Saturating for a map never reset ([`empty`](KnownMapInner::empty): its one cell is
+        // unknown and on the ring, and it has no interior); on a reset map never below 0.
+        self.unknown_interior = self.unknown_interior.saturating_sub(u16::from(was_unknown));
+        if wall_to_free && self.dims.is_ring(c) {
             self.ring_open = true;
         }
     }

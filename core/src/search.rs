@@ -957,6 +957,19 @@ impl<L: Layout> BfsView<'_, L> {
     pub fn reached_len(&self) -> usize {
         self.queue.len()
     }
+
+    /// Whether the last search reached `c` at distance `d` (never for `d` = [`INF`]): where
+    /// [`walk_back_from`](Self::walk_back_from) from `c` at `d` visits anything.
+    pub fn is_at(&self, c: Cell, d: u16) -> bool {
+        d != INF && L::is_at(self.dist, c.index(), d)
+    }
+
+    /// One step of [`walk_back_from`](Self::walk_back_from): the neighbour of `cur` (reached
+    /// at distance `d`, not checked) one step closer to the start by `rule`; `None` at the
+    /// start (`d` = 0).
+    pub fn step_back_from(&self, dims: &Dims, cur: Cell, d: u16, rule: PathRule) -> Option<Cell> {
+        back::<L>(dims, self.dist, cur, d, rule)
+    }
 }
 
 impl<S: Width> BfsView<'_, S> {

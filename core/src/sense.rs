@@ -104,30 +104,20 @@ pub fn sense<W: World>(
         return sense_by_offsets(map, world, agent, at, range);
     }
     let (r, c) = dims.coords(at);
-    let (rows, cols) = (dims.rows() as isize, dims.cols() as isize);
-    let on_ring = |r: isize, c: isize| r == 0 || c == 0 || r + 1 == rows || c + 1 == cols;
-    map.learn_on(at, on_ring(r as isize, c as isize), Terrain::Free);
+    map.learn_sensed(at, Terrain::Free);
     for dir in Dir::RAYS {
         let seen = world.look(agent, at, dir, range)?.min(range);
         // The reported free cells while inside the grid, then the wall that ended the ray if
         // it is inside.
         let (inside, delta) = ray(&dims, (r, c), dir, range);
-        let (dr, dc) = dir.delta();
-        let (dr, dc) = (isize::from(dr), isize::from(dc));
         let free = usize::from(seen).min(inside);
-        let (mut i, mut ri, mut ci) = (at.index() as isize, r as isize, c as isize);
+        let mut i = at.index() as isize;
         for _ in 0..free {
             i += delta;
-            ri += dr;
-            ci += dc;
-            map.learn_on(Cell(i as u16), on_ring(ri, ci), Terrain::Free);
+            map.learn_sensed(Cell(i as u16), Terrain::Free);
         }
         if seen < range && usize::from(seen) < inside {
-            map.learn_on(
-                Cell((i + delta) as u16),
-                on_ring(ri + dr, ci + dc),
-                Terrain::Wall,
-            );
+            map.learn_sensed(Cell((i + delta) as u16), Terrain::Wall);
         }
     }
     Ok(())
@@ -206,19 +196,27 @@ pub fn unex(map: &KnownMapView, x: Cell, range: u8) -> u32 {
             cols.wrapping_sub(1),
             cols.wrapping_add(1),
         ];
-        let mut count = 0;
-        for delta in deltas {
-            let mut i = i0;
-            for _ in 0..range {
-                i = i.wrapping_add(delta);
-                let f = flags.get(i).copied().unwrap_or(WALL);
-                if f & (WALL | AGENT) != 0 {
-                    break;
+        // The paper's ranges with the steps unrolled (a fixed trip count per ray).
+        return match range {
+            1 => rays_closed::<1>(flags, i0, &deltas),
+            2 => rays_closed::<2>(flags, i0, &deltas),
+            3 => rays_closed::<3>(flags, i0, &deltas),
+            _ => {
+                let mut count = 0;
+                for delta in deltas {
+                    let mut i = i0;
+                    for _ in 0..range {
+                        i = i.wrapping_add(delta);
+                        let f = flags.get(i).copied().unwrap_or(WALL);
+                        if f & (WALL | AGENT) != 0 {
+                            break;
+                        }
+                        count += u32::from(f & KNOWN == 0);
+                    }
                 }
-                count += u32::from(f & KNOWN == 0);
+                count
             }
-        }
-        return count;
+        };
     }
     let at = dims.coords(x);
     let mut count = 0;
@@ -234,6 +232,25 @@ pub fn unex(map: &KnownMapView, x: Cell, range: u8) -> u32 {
             if f & KNOWN == 0 {
                 count += 1;
             }
+        }
+    }
+    count
+}
+
+/// [`unex`]'s count on a closed ring from interior cell index `i0`, `R` steps along each of
+/// the eight index offsets `deltas`. A step that leaves the slice reads as a wall.
+#[inline(always)]
+fn rays_closed<const R: usize>(flags: &[u8], i0: usize, deltas: &[usize; 8]) -> u32 {
+    let mut count = 0;
+    for &delta in deltas {
+        let mut i = i0;
+        for _ in 0..R {
+            i = i.wrapping_add(delta);
+            let f = flags.get(i).copied().unwrap_or(WALL);
+            if f & (WALL | AGENT) != 0 {
+                break;
+            }
+            count += u32::from(f & KNOWN == 0);
         }
     }
     count

@@ -472,3 +472,67 @@ pub fn scaling(
     }
     Ok((md, points))
 }
+
+/// One cell of [`per_step`]: a method, a team size, an obstacle probability, and what its
+/// runs did.
+#[derive(Clone, Copy, Debug)]
+pub struct StepCell {
+    /// Method.
+    pub method: MethodKind,
+    /// Obstacle probability.
+    pub p: f64,
+    /// Agents.
+    pub agents: usize,
+    /// Agent steps (rounds x agents) of all the cell's runs.
+    pub steps: u64,
+    /// CPU seconds of the runs (the exploration alone, as `bench speed`).
+    pub secs: f64,
+}
+
+/// µs per agent step of each of `methods` on `runs` generated mazes of `size` for every team
+/// size of `agents` and every obstacle probability of `probs` (the mazes and starts of
+/// `bench speed`'s seeds), as a Markdown table, and the cells. Issue 27's target: cu_new at
+/// most 1 µs on 15x15 for every team size of the paper. The agent steps of the whole command
+/// are printed too, so that an instruction count of it (callgrind) divides into instructions
+/// per agent step.
+pub fn per_step(
+    methods: &[MethodKind],
+    size: usize,
+    agents: &[usize],
+    probs: &[f64],
+    runs: u32,
+) -> anyhow::Result<(String, Vec<StepCell>)> {
+    let side = mazeswarm_core::maze::generated_side(size);
+    let mut md = format!(
+        "µs per agent step (CPU time, the exploration alone), {side}x{side}, {runs} generated mazes per cell\n\n| method | p |"
+    );
+    for a in agents {
+        let _ = write!(md, " {a} |");
+    }
+    let _ = writeln!(md, " all |\n|---|---:|{}---:|", "---:|".repeat(agents.len()));
+    let mut cells = Vec::new();
+    let mut total_steps = 0u64;
+    for &m in methods {
+        for &p in probs {
+            let _ = write!(md, "| {m} | {p} |");
+            let (mut steps, mut secs) = (0u64, 0.0);
+            for &a in agents {
+                let t = time_runs(&RunSpec::new(m), (size, p, a), runs, 0xbe9c_0000)?;
+                let _ = write!(md, " {:.3} |", t.secs / t.steps.max(1) as f64 * 1e6);
+                cells.push(StepCell {
+                    method: m,
+                    p,
+                    agents: a,
+                    steps: t.steps,
+                    secs: t.secs,
+                });
+                steps += t.steps;
+                secs += t.secs;
+            }
+            total_steps += steps;
+            let _ = writeln!(md, " {:.3} |", secs / steps.max(1) as f64 * 1e6);
+        }
+    }
+    let _ = writeln!(md, "\nAgent steps in all: {total_steps}");
+    Ok((md, cells))
+}

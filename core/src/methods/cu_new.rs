@@ -98,15 +98,22 @@ impl CuNew {
             });
             sum
         };
-        // Both terms of the first few candidates are kept for the second pass.
-        const KEPT: usize = 6;
+        // Both terms of the first `KEPT` candidates, for the second pass: their path sums
+        // walked back together, each cell's `Unex` counted once (`merged_jgr`).
+        const KEPT: usize = 8;
         let mut kept = [(0u32, 0u32); KEPT];
+        let kept_jgr = merged_jgr::<KEPT, S>(bfs, &dims, nearest(), near.distance, |x| {
+            unex(map, x, range)
+        });
         let (mut max_mnm, mut max_jgr) = (0u32, 0u32);
         for (n, k) in nearest().enumerate() {
-            let terms = (mnm(k), jgr(k));
-            if let Some(slot) = kept.get_mut(n) {
-                *slot = terms;
-            }
+            let terms = match (kept.get_mut(n), kept_jgr.get(n)) {
+                (Some(slot), Some(&j)) => {
+                    *slot = (mnm(k), j);
+                    *slot
+                }
+                _ => (mnm(k), jgr(k)),
+            };
             max_mnm = max_mnm.max(terms.0);
             max_jgr = max_jgr.max(terms.1);
         }
@@ -126,6 +133,94 @@ impl CuNew {
         debug_assert!(!bfs.is_unreached(goal));
         goal
     }
+}
+
+/// The rule-SNEW path sums of `value` (cu_new's `jgr`) of the first `N` of `goals`, all
+/// reached by the last search at distance `d`: the sum over every cell from the goal back to
+/// the start, both included, as [`BfsView::walk_back_from`] visits them (0 for a goal not at
+/// `d`). The paths are walked back together, a level at a time; paths that meet share the
+/// rest of the way (a cell's step back depends on the cell alone), so from there on only the
+/// first of them walks on and `value` is evaluated once per cell of the paths' union instead
+/// of once per cell of each path. The same sums, added in another order.
+fn merged_jgr<const N: usize, S: Layout>(
+    bfs: &BfsView<'_, S>,
+    dims: &crate::grid::Dims,
+    goals: impl Iterator<Item = Cell>,
+    d: u16,
+    mut value: impl FnMut(Cell) -> u32,
+) -> Vec<u32, N> {
+    // Per goal: where its walk is, its sum so far, and whether it still walks; a goal whose
+    // walk met an earlier one's takes that one's sum plus the difference at the meeting
+    // (`joined`, in wrapping arithmetic: the true result is never negative).
+    let mut cur: Vec<Cell, N> = Vec::new();
+    let mut sum: Vec<u32, N> = Vec::new();
+    let mut walking: Vec<bool, N> = Vec::new();
+    let mut joined: Vec<Option<(usize, u32)>, N> = Vec::new();
+    for k in goals.take(N) {
+        let at = bfs.is_at(k, d);
+        let _ = cur.push(k);
+        let _ = sum.push(if at { value(k) } else { 0 });
+        let _ = walking.push(at);
+        let _ = joined.push(None);
+    }
+    let n = cur.len();
+    let mut level = d;
+    loop {
+        let mut moved = false;
+        for i in 0..n {
+            if let (Some(w), Some(c)) = (walking.get_mut(i), cur.get_mut(i)) {
+                if *w {
+                    match bfs.step_back_from(dims, *c, level, PathRule::Snew) {
+                        Some(prev) => {
+                            *c = prev;
+                            moved = true;
+                        }
+                        None => *w = false,
+                    }
+                }
+            }
+        }
+        if !moved {
+            break;
+        }
+        level = level.saturating_sub(1);
+        for i in 0..n {
+            if walking.get(i) != Some(&true) {
+                continue;
+            }
+            let c = cur.get(i).copied();
+            let first = (0..i).find(|&j| walking.get(j) == Some(&true) && cur.get(j).copied() == c);
+            match (first, c) {
+                (Some(j), _) => {
+                    let diff = sum
+                        .get(i)
+                        .copied()
+                        .unwrap_or(0)
+                        .wrapping_sub(sum.get(j).copied().unwrap_or(0));
+                    if let (Some(w), Some(o)) = (walking.get_mut(i), joined.get_mut(i)) {
+                        *w = false;
+                        *o = Some((j, diff));
+                    }
+                }
+                (None, Some(c)) => {
+                    if let Some(s) = sum.get_mut(i) {
+                        *s += value(c);
+                    }
+                }
+                (None, None) => {}
+            }
+        }
+    }
+    // A goal joins an earlier one, whose sum is final by then.
+    for i in 0..n {
+        if let Some(Some((j, diff))) = joined.get(i).copied() {
+            let base = sum.get(j).copied().unwrap_or(0);
+            if let Some(s) = sum.get_mut(i) {
+                *s = base.wrapping_add(diff);
+            }
+        }
+    }
+    sum
 }
 
 /// The DIFFGOAL assignment (docs/model.md §5.8), shared by cu_new and cu_zone: each agent in

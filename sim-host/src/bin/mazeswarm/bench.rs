@@ -16,6 +16,16 @@ pub(crate) fn bench(b: BenchCommand) -> anyhow::Result<ExitCode> {
             repeats,
             runs,
         } => bench::report(&goldens_or_default(goldens.as_deref())?, repeats, runs)?,
+        BenchCommand::Steps {
+            methods,
+            size,
+            agents,
+            obstacle_probs,
+            runs,
+        } => {
+            let agents: Vec<usize> = agents.iter().map(|&a| usize::from(a)).collect();
+            bench::per_step(&methods, size.into(), &agents, &obstacle_probs, runs)?.0
+        }
         BenchCommand::HedacField { goldens, runs } => {
             bench::hedac_fields(&goldens_or_default(goldens.as_deref())?, runs)?
         }

@@ -350,6 +350,27 @@ pub(crate) enum BenchCommand {
         #[arg(long, default_value = "out/scaling")]
         plot: PathBuf,
     },
+    /// µs per agent step (CPU time) of the chosen methods on generated mazes, for every team
+    /// size and obstacle probability: issue 27's target table (cu_new at most 1 µs on 15x15 for
+    /// every team size of the paper). Prints the agent steps of the whole command too, to
+    /// divide an instruction count by. Example: mazeswarm bench steps --methods cu_new --runs 200
+    Steps {
+        /// Methods, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "cu_new,nf,cu_jgr", value_parser = parse::method)]
+        methods: Vec<MethodKind>,
+        /// Maze side (5..=255).
+        #[arg(long, default_value_t = 15, allow_negative_numbers = true, value_parser = parse::size)]
+        size: u16,
+        /// Team sizes, comma-separated (1..=64).
+        #[arg(long, value_delimiter = ',', default_value = "1,2,4,6,8,10", allow_negative_numbers = true, value_parser = clap::value_parser!(u16).range(1..=64))]
+        agents: Vec<u16>,
+        /// Obstacle probabilities, comma-separated, each in [0, 1].
+        #[arg(long, value_delimiter = ',', default_value = "0.85,0.15", allow_negative_numbers = true, value_parser = parse::prob)]
+        obstacle_probs: Vec<f64>,
+        /// Generated mazes per (method, p, agents) cell.
+        #[arg(long, default_value_t = 200, allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: u32,
+    },
     /// How often HEDAC with an f32 or 16.16 fixed-point field reproduces the f64 decisions,
     /// on the hedac goldens and generated 15x15 mazes.
     HedacField {
