@@ -281,6 +281,7 @@ mod tests {
     use super::*;
     use crate::map::Knowledge;
     use crate::map::KnownMap;
+    extern crate std;
 
     fn grid() -> Grid<49> {
         Grid::from_ascii("#######\n#.....#\n#.#...#\n#.....#\n#...#.#\n#.....#\n#######").unwrap()
@@ -302,6 +303,75 @@ mod tests {
         }
         assert_eq!(m.knowledge(d.cell(4, 1).unwrap()), Knowledge::Unknown);
         assert_eq!(m.knowledge(d.cell(1, 4).unwrap()), Knowledge::Unknown);
+    }
+
+    #[test]
+    fn unex_on_a_closed_ring_is_the_step_by_step_count() {
+        // The unrolled rays (ranges 1 to 3) and the loop (4, 5) against the count step by
+        // step with offsets, at every cell of a map part known, part unknown, with agents,
+        // for ranges 0 to 5.
+        let g = grid();
+        let d = g.dims();
+        let mut m: KnownMap<49> = KnownMap::new(d).unwrap();
+        for (k, c) in d.cells().enumerate() {
+            if k % 3 != 1 {
+                m.learn(c, g.terrain(c));
+            }
+        }
+        m.set_occupied(d.cell(3, 3).unwrap(), true);
+        m.set_occupied(d.cell(1, 4).unwrap(), true);
+        assert!(m.ring_closed());
+        let mut seen = 0;
+        for range in 0..=5 {
+            for c in d.cells() {
+                let n = unex(&m, c, range);
+                assert_eq!(n, unex_by_offsets(&m, c, range), "cell {c:?} range {range}");
+                seen += n;
+            }
+        }
+        assert!(seen > 100);
+    }
+
+    #[test]
+    fn sensing_learns_as_learn_does() {
+        // Sensing from every free cell of a grid with ranges 1 to 3 gives the map that
+        // learning the same cells one by one gives: knowledge, unknown count, ring.
+        let mut g = grid();
+        let d = g.dims();
+        for range in 1..=3 {
+            let free: std::vec::Vec<Cell> =
+                d.cells().filter(|&c| g.terrain(c) == Terrain::Free).collect();
+            for at in free {
+                let mut sensed: KnownMap<49> = KnownMap::new(d).unwrap();
+                sense(&mut sensed, &mut g, 0, at, range).unwrap();
+                let mut learned: KnownMap<49> = KnownMap::new(d).unwrap();
+                for c in d.cells() {
+                    if sensed.knowledge(c) != Knowledge::Unknown {
+                        learned.learn(c, g.terrain(c));
+                    }
+                }
+                assert_eq!(sensed.unknown_count(), learned.unknown_count());
+                assert_eq!(sensed.ring_closed(), learned.ring_closed());
+                assert!(sensed.unknown_count() < d.interior_len());
+            }
+        }
+        // A world that reports every ray free to its end: the ring cells it reports are
+        // known walls learned free, which opens the ring; the interior cells seen are counted
+        // once each.
+        struct AllFree;
+        impl World for AllFree {
+            type Error = Infallible;
+            fn look(&mut self, _: AgentId, _: Cell, _: Dir, range: u8) -> Result<u8, Infallible> {
+                Ok(range)
+            }
+        }
+        let mut m: KnownMap<49> = KnownMap::new(d).unwrap();
+        sense(&mut m, &mut AllFree, 0, d.cell(3, 3).unwrap(), 2).unwrap();
+        assert!(m.ring_closed());
+        assert_eq!(m.unknown_count(), d.interior_len() - 17);
+        sense(&mut m, &mut AllFree, 0, d.cell(1, 1).unwrap(), 2).unwrap();
+        assert!(!m.ring_closed());
+        assert_eq!(m.knowledge(d.cell(0, 1).unwrap()), Knowledge::Free);
     }
 
     #[test]

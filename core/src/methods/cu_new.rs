@@ -184,30 +184,31 @@ fn merged_jgr<const N: usize, S: Layout>(
             break;
         }
         level = level.saturating_sub(1);
+        // First the meetings, on the sums before this level's cell (a walk that meets an
+        // earlier one stops), then the cell's value for the walks that go on.
         for i in 0..n {
             if walking.get(i) != Some(&true) {
                 continue;
             }
             let c = cur.get(i).copied();
             let first = (0..i).find(|&j| walking.get(j) == Some(&true) && cur.get(j).copied() == c);
-            match (first, c) {
-                (Some(j), _) => {
-                    let diff = sum
-                        .get(i)
-                        .copied()
-                        .unwrap_or(0)
-                        .wrapping_sub(sum.get(j).copied().unwrap_or(0));
-                    if let (Some(w), Some(o)) = (walking.get_mut(i), joined.get_mut(i)) {
-                        *w = false;
-                        *o = Some((j, diff));
-                    }
+            if let Some(j) = first {
+                let diff = sum
+                    .get(i)
+                    .copied()
+                    .unwrap_or(0)
+                    .wrapping_sub(sum.get(j).copied().unwrap_or(0));
+                if let (Some(w), Some(o)) = (walking.get_mut(i), joined.get_mut(i)) {
+                    *w = false;
+                    *o = Some((j, diff));
                 }
-                (None, Some(c)) => {
-                    if let Some(s) = sum.get_mut(i) {
-                        *s += value(c);
-                    }
+            }
+        }
+        for i in 0..n {
+            if let (Some(true), Some(&c)) = (walking.get(i).copied(), cur.get(i)) {
+                if let Some(s) = sum.get_mut(i) {
+                    *s += value(c);
                 }
-                (None, None) => {}
             }
         }
     }
@@ -286,6 +287,7 @@ mod tests {
     use crate::search::Bfs;
     use crate::team::Team;
     use crate::team::team_from_ascii;
+    extern crate std;
 
     fn coords<const A: usize>(team: &Team<128, A>) -> Vec<(usize, usize), A> {
         let d = team.dims();
@@ -315,6 +317,58 @@ mod tests {
             assert_eq!(step(&large), step(&mid));
             assert!(step(&mid).is_some());
         }
+    }
+
+    #[test]
+    fn path_sums_walked_together_are_each_paths_own() {
+        // Every level of searches in an open room (paths from many goals meet), a room with
+        // pillars and a corridor loop, from several starts: the merged sums of the first N
+        // goals of each level (N below, at and above the level's size) equal each goal's own
+        // walk back, for a value that differs from cell to cell.
+        let maps = [
+            "#########\n#.......#\n#.......#\n#.......#\n#.......#\n#.......#\n#########",
+            "#########\n#.......#\n#.#.#.#.#\n#.......#\n#.#.#.#.#\n#.......#\n#########",
+            "#########\n#.......#\n#.#####.#\n#.#...#.#\n#.#.#.#.#\n#...#...#\n#########",
+        ];
+        let value = |c: Cell| 1 + (u32::from(c.0) * 7919) % 31;
+        let mut levels = 0;
+        for text in maps {
+            let team: Team<128, 1> = team_from_ascii(&text.replacen('.', "0", 1), 2);
+            let map = team.map();
+            let dims = team.dims();
+            let mut scratch: Bfs<128> = Bfs::new();
+            for start in dims.cells().filter(|&c| !map.is_wall(c)).step_by(3) {
+                let mut bfs = scratch.view();
+                bfs.run(map, start, Blocking::NoAgents, None);
+                let max = bfs.reached(0..bfs.reached_len()).map(|c| bfs.distance(c).unwrap());
+                for d in 0..=max.max().unwrap() {
+                    let level: std::vec::Vec<Cell> = bfs
+                        .reached(0..bfs.reached_len())
+                        .filter(|&c| bfs.distance(c) == Some(d))
+                        .collect();
+                    let own: std::vec::Vec<u32> = level
+                        .iter()
+                        .map(|&k| {
+                            let mut sum = 0;
+                            assert!(bfs.walk_back_from(&dims, k, d, PathRule::Snew, |x| {
+                                sum += value(x)
+                            }));
+                            sum
+                        })
+                        .collect();
+                    let merged = merged_jgr::<8, u16>(&bfs, &dims, level.iter().copied(), d, value);
+                    assert_eq!(merged.len(), level.len().min(8));
+                    assert_eq!(&merged[..], &own[..merged.len()], "start {start:?}, d {d}");
+                    let two = merged_jgr::<2, u16>(&bfs, &dims, level.iter().copied(), d, value);
+                    assert_eq!(&two[..], &own[..two.len()]);
+                    // A goal not at `d` sums to 0, as a walk from it visits nothing.
+                    let off = merged_jgr::<2, u16>(&bfs, &dims, level.iter().copied(), d + 1, value);
+                    assert!(off.iter().all(|&v| v == 0));
+                    levels += usize::from(level.len() > 2);
+                }
+            }
+        }
+        assert!(levels > 20);
     }
 
     #[test]
