@@ -104,30 +104,20 @@ pub fn sense<W: World>(
         return sense_by_offsets(map, world, agent, at, range);
     }
     let (r, c) = dims.coords(at);
-    let (rows, cols) = (dims.rows() as isize, dims.cols() as isize);
-    let on_ring = |r: isize, c: isize| r == 0 || c == 0 || r + 1 == rows || c + 1 == cols;
-    map.learn_on(at, on_ring(r as isize, c as isize), Terrain::Free);
+    map.learn_sensed(at, Terrain::Free);
     for dir in Dir::RAYS {
         let seen = world.look(agent, at, dir, range)?.min(range);
         // The reported free cells while inside the grid, then the wall that ended the ray if
         // it is inside.
         let (inside, delta) = ray(&dims, (r, c), dir, range);
-        let (dr, dc) = dir.delta();
-        let (dr, dc) = (isize::from(dr), isize::from(dc));
         let free = usize::from(seen).min(inside);
-        let (mut i, mut ri, mut ci) = (at.index() as isize, r as isize, c as isize);
+        let mut i = at.index() as isize;
         for _ in 0..free {
             i += delta;
-            ri += dr;
-            ci += dc;
-            map.learn_on(Cell(i as u16), on_ring(ri, ci), Terrain::Free);
+            map.learn_sensed(Cell(i as u16), Terrain::Free);
         }
         if seen < range && usize::from(seen) < inside {
-            map.learn_on(
-                Cell((i + delta) as u16),
-                on_ring(ri + dr, ci + dc),
-                Terrain::Wall,
-            );
+            map.learn_sensed(Cell((i + delta) as u16), Terrain::Wall);
         }
     }
     Ok(())
@@ -206,19 +196,27 @@ pub fn unex(map: &KnownMapView, x: Cell, range: u8) -> u32 {
             cols.wrapping_sub(1),
             cols.wrapping_add(1),
         ];
-        let mut count = 0;
-        for delta in deltas {
-            let mut i = i0;
-            for _ in 0..range {
-                i = i.wrapping_add(delta);
-                let f = flags.get(i).copied().unwrap_or(WALL);
-                if f & (WALL | AGENT) != 0 {
-                    break;
+        // The paper's ranges with the steps unrolled (a fixed trip count per ray).
+        return match range {
+            1 => rays_closed::<1>(flags, i0, &deltas),
+            2 => rays_closed::<2>(flags, i0, &deltas),
+            3 => rays_closed::<3>(flags, i0, &deltas),
+            _ => {
+                let mut count = 0;
+                for delta in deltas {
+                    let mut i = i0;
+                    for _ in 0..range {
+                        i = i.wrapping_add(delta);
+                        let f = flags.get(i).copied().unwrap_or(WALL);
+                        if f & (WALL | AGENT) != 0 {
+                            break;
+                        }
+                        count += u32::from(f & KNOWN == 0);
+                    }
                 }
-                count += u32::from(f & KNOWN == 0);
+                count
             }
-        }
-        return count;
+        };
     }
     let at = dims.coords(x);
     let mut count = 0;
@@ -234,6 +232,25 @@ pub fn unex(map: &KnownMapView, x: Cell, range: u8) -> u32 {
             if f & KNOWN == 0 {
                 count += 1;
             }
+        }
+    }
+    count
+}
+
+/// [`unex`]'s count on a closed ring from interior cell index `i0`, `R` steps along each of
+/// the eight index offsets `deltas`. A step that leaves the slice reads as a wall.
+#[inline(always)]
+fn rays_closed<const R: usize>(flags: &[u8], i0: usize, deltas: &[usize; 8]) -> u32 {
+    let mut count = 0;
+    for &delta in deltas {
+        let mut i = i0;
+        for _ in 0..R {
+            i = i.wrapping_add(delta);
+            let f = flags.get(i).copied().unwrap_or(WALL);
+            if f & (WALL | AGENT) != 0 {
+                break;
+            }
+            count += u32::from(f & KNOWN == 0);
         }
     }
     count
@@ -264,6 +281,7 @@ mod tests {
     use super::*;
     use crate::map::Knowledge;
     use crate::map::KnownMap;
+    extern crate std;
 
     fn grid() -> Grid<49> {
         Grid::from_ascii("#######\n#.....#\n#.#...#\n#.....#\n#...#.#\n#.....#\n#######").unwrap()
@@ -285,6 +303,75 @@ mod tests {
         }
         assert_eq!(m.knowledge(d.cell(4, 1).unwrap()), Knowledge::Unknown);
         assert_eq!(m.knowledge(d.cell(1, 4).unwrap()), Knowledge::Unknown);
+    }
+
+    #[test]
+    fn unex_on_a_closed_ring_is_the_step_by_step_count() {
+        // The unrolled rays (ranges 1 to 3) and the loop (4, 5) against the count step by
+        // step with offsets, at every cell of a map part known, part unknown, with agents,
+        // for ranges 0 to 5.
+        let g = grid();
+        let d = g.dims();
+        let mut m: KnownMap<49> = KnownMap::new(d).unwrap();
+        for (k, c) in d.cells().enumerate() {
+            if k % 3 != 1 {
+                m.learn(c, g.terrain(c));
+            }
+        }
+        m.set_occupied(d.cell(3, 3).unwrap(), true);
+        m.set_occupied(d.cell(1, 4).unwrap(), true);
+        assert!(m.ring_closed());
+        let mut seen = 0;
+        for range in 0..=5 {
+            for c in d.cells() {
+                let n = unex(&m, c, range);
+                assert_eq!(n, unex_by_offsets(&m, c, range), "cell {c:?} range {range}");
+                seen += n;
+            }
+        }
+        assert!(seen > 100);
+    }
+
+    #[test]
+    fn sensing_learns_as_learn_does() {
+        // Sensing from every free cell of a grid with ranges 1 to 3 gives the map that
+        // learning the same cells one by one gives: knowledge, unknown count, ring.
+        let mut g = grid();
+        let d = g.dims();
+        for range in 1..=3 {
+            let free: std::vec::Vec<Cell> =
+                d.cells().filter(|&c| g.terrain(c) == Terrain::Free).collect();
+            for at in free {
+                let mut sensed: KnownMap<49> = KnownMap::new(d).unwrap();
+                sense(&mut sensed, &mut g, 0, at, range).unwrap();
+                let mut learned: KnownMap<49> = KnownMap::new(d).unwrap();
+                for c in d.cells() {
+                    if sensed.knowledge(c) != Knowledge::Unknown {
+                        learned.learn(c, g.terrain(c));
+                    }
+                }
+                assert_eq!(sensed.unknown_count(), learned.unknown_count());
+                assert_eq!(sensed.ring_closed(), learned.ring_closed());
+                assert!(sensed.unknown_count() < d.interior_len());
+            }
+        }
+        // A world that reports every ray free to its end: the ring cells it reports are
+        // known walls learned free, which opens the ring; the interior cells seen are counted
+        // once each.
+        struct AllFree;
+        impl World for AllFree {
+            type Error = Infallible;
+            fn look(&mut self, _: AgentId, _: Cell, _: Dir, range: u8) -> Result<u8, Infallible> {
+                Ok(range)
+            }
+        }
+        let mut m: KnownMap<49> = KnownMap::new(d).unwrap();
+        sense(&mut m, &mut AllFree, 0, d.cell(3, 3).unwrap(), 2).unwrap();
+        assert!(m.ring_closed());
+        assert_eq!(m.unknown_count(), d.interior_len() - 17);
+        sense(&mut m, &mut AllFree, 0, d.cell(1, 1).unwrap(), 2).unwrap();
+        assert!(!m.ring_closed());
+        assert_eq!(m.knowledge(d.cell(0, 1).unwrap()), Knowledge::Free);
     }
 
     #[test]

@@ -98,15 +98,22 @@ impl CuNew {
             });
             sum
         };
-        // Both terms of the first few candidates are kept for the second pass.
-        const KEPT: usize = 6;
+        // Both terms of the first `KEPT` candidates, for the second pass: their path sums
+        // walked back together, each cell's `Unex` counted once (`merged_jgr`).
+        const KEPT: usize = 8;
         let mut kept = [(0u32, 0u32); KEPT];
+        let kept_jgr = merged_jgr::<KEPT, S>(bfs, &dims, nearest(), near.distance, |x| {
+            unex(map, x, range)
+        });
         let (mut max_mnm, mut max_jgr) = (0u32, 0u32);
         for (n, k) in nearest().enumerate() {
-            let terms = (mnm(k), jgr(k));
-            if let Some(slot) = kept.get_mut(n) {
-                *slot = terms;
-            }
+            let terms = match (kept.get_mut(n), kept_jgr.get(n)) {
+                (Some(slot), Some(&j)) => {
+                    *slot = (mnm(k), j);
+                    *slot
+                }
+                _ => (mnm(k), jgr(k)),
+            };
             max_mnm = max_mnm.max(terms.0);
             max_jgr = max_jgr.max(terms.1);
         }
@@ -126,6 +133,95 @@ impl CuNew {
         debug_assert!(!bfs.is_unreached(goal));
         goal
     }
+}
+
+/// The rule-SNEW path sums of `value` (cu_new's `jgr`) of the first `N` of `goals`, all
+/// reached by the last search at distance `d`: the sum over every cell from the goal back to
+/// the start, both included, as [`BfsView::walk_back_from`] visits them (0 for a goal not at
+/// `d`). The paths are walked back together, a level at a time; paths that meet share the
+/// rest of the way (a cell's step back depends on the cell alone), so from there on only the
+/// first of them walks on and `value` is evaluated once per cell of the paths' union instead
+/// of once per cell of each path. The same sums, added in another order.
+fn merged_jgr<const N: usize, S: Layout>(
+    bfs: &BfsView<'_, S>,
+    dims: &crate::grid::Dims,
+    goals: impl Iterator<Item = Cell>,
+    d: u16,
+    mut value: impl FnMut(Cell) -> u32,
+) -> Vec<u32, N> {
+    // Per goal: where its walk is, its sum so far, and whether it still walks; a goal whose
+    // walk met an earlier one's takes that one's sum plus the difference at the meeting
+    // (`joined`, in wrapping arithmetic: the true result is never negative).
+    let mut cur: Vec<Cell, N> = Vec::new();
+    let mut sum: Vec<u32, N> = Vec::new();
+    let mut walking: Vec<bool, N> = Vec::new();
+    let mut joined: Vec<Option<(usize, u32)>, N> = Vec::new();
+    for k in goals.take(N) {
+        let at = bfs.is_at(k, d);
+        let _ = cur.push(k);
+        let _ = sum.push(if at { value(k) } else { 0 });
+        let _ = walking.push(at);
+        let _ = joined.push(None);
+    }
+    let n = cur.len();
+    let mut level = d;
+    loop {
+        let mut moved = false;
+        for i in 0..n {
+            if let (Some(w), Some(c)) = (walking.get_mut(i), cur.get_mut(i)) {
+                if *w {
+                    match bfs.step_back_from(dims, *c, level, PathRule::Snew) {
+                        Some(prev) => {
+                            *c = prev;
+                            moved = true;
+                        }
+                        None => *w = false,
+                    }
+                }
+            }
+        }
+        if !moved {
+            break;
+        }
+        level = level.saturating_sub(1);
+        // First the meetings, on the sums before this level's cell (a walk that meets an
+        // earlier one stops), then the cell's value for the walks that go on.
+        for i in 0..n {
+            if walking.get(i) != Some(&true) {
+                continue;
+            }
+            let c = cur.get(i).copied();
+            let first = (0..i).find(|&j| walking.get(j) == Some(&true) && cur.get(j).copied() == c);
+            if let Some(j) = first {
+                let diff = sum
+                    .get(i)
+                    .copied()
+                    .unwrap_or(0)
+                    .wrapping_sub(sum.get(j).copied().unwrap_or(0));
+                if let (Some(w), Some(o)) = (walking.get_mut(i), joined.get_mut(i)) {
+                    *w = false;
+                    *o = Some((j, diff));
+                }
+            }
+        }
+        for i in 0..n {
+            if let (Some(true), Some(&c)) = (walking.get(i).copied(), cur.get(i)) {
+                if let Some(s) = sum.get_mut(i) {
+                    *s += value(c);
+                }
+            }
+        }
+    }
+    // A goal joins an earlier one, whose sum is final by then.
+    for i in 0..n {
+        if let Some(Some((j, diff))) = joined.get(i).copied() {
+            let base = sum.get(j).copied().unwrap_or(0);
+            if let Some(s) = sum.get_mut(i) {
+                *s = base.wrapping_add(diff);
+            }
+        }
+    }
+    sum
 }
 
 /// The DIFFGOAL assignment (docs/model.md §5.8), shared by cu_new and cu_zone: each agent in
@@ -191,6 +287,7 @@ mod tests {
     use crate::search::Bfs;
     use crate::team::Team;
     use crate::team::team_from_ascii;
+    extern crate std;
 
     fn coords<const A: usize>(team: &Team<128, A>) -> Vec<(usize, usize), A> {
         let d = team.dims();
@@ -220,6 +317,58 @@ mod tests {
             assert_eq!(step(&large), step(&mid));
             assert!(step(&mid).is_some());
         }
+    }
+
+    #[test]
+    fn path_sums_walked_together_are_each_paths_own() {
+        // Every level of searches in an open room (paths from many goals meet), a room with
+        // pillars and a corridor loop, from several starts: the merged sums of the first N
+        // goals of each level (N below, at and above the level's size) equal each goal's own
+        // walk back, for a value that differs from cell to cell.
+        let maps = [
+            "#########\n#.......#\n#.......#\n#.......#\n#.......#\n#.......#\n#########",
+            "#########\n#.......#\n#.#.#.#.#\n#.......#\n#.#.#.#.#\n#.......#\n#########",
+            "#########\n#.......#\n#.#####.#\n#.#...#.#\n#.#.#.#.#\n#...#...#\n#########",
+        ];
+        let value = |c: Cell| 1 + (u32::from(c.0) * 7919) % 31;
+        let mut levels = 0;
+        for text in maps {
+            let team: Team<128, 1> = team_from_ascii(&text.replacen('.', "0", 1), 2);
+            let map = team.map();
+            let dims = team.dims();
+            let mut scratch: Bfs<128> = Bfs::new();
+            for start in dims.cells().filter(|&c| !map.is_wall(c)).step_by(3) {
+                let mut bfs = scratch.view();
+                bfs.run(map, start, Blocking::NoAgents, None);
+                let max = bfs.reached(0..bfs.reached_len()).map(|c| bfs.distance(c).unwrap());
+                for d in 0..=max.max().unwrap() {
+                    let level: std::vec::Vec<Cell> = bfs
+                        .reached(0..bfs.reached_len())
+                        .filter(|&c| bfs.distance(c) == Some(d))
+                        .collect();
+                    let own: std::vec::Vec<u32> = level
+                        .iter()
+                        .map(|&k| {
+                            let mut sum = 0;
+                            assert!(bfs.walk_back_from(&dims, k, d, PathRule::Snew, |x| {
+                                sum += value(x)
+                            }));
+                            sum
+                        })
+                        .collect();
+                    let merged = merged_jgr::<8, u16>(&bfs, &dims, level.iter().copied(), d, value);
+                    assert_eq!(merged.len(), level.len().min(8));
+                    assert_eq!(&merged[..], &own[..merged.len()], "start {start:?}, d {d}");
+                    let two = merged_jgr::<2, u16>(&bfs, &dims, level.iter().copied(), d, value);
+                    assert_eq!(&two[..], &own[..two.len()]);
+                    // A goal not at `d` sums to 0, as a walk from it visits nothing.
+                    let off = merged_jgr::<2, u16>(&bfs, &dims, level.iter().copied(), d + 1, value);
+                    assert!(off.iter().all(|&v| v == 0));
+                    levels += usize::from(level.len() > 2);
+                }
+            }
+        }
+        assert!(levels > 20);
     }
 
     #[test]
