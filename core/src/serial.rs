@@ -33,7 +33,14 @@ use postcard::ser_flavors::crc::CrcModifier;
 
 use crate::grid::Dims;
 use crate::map::{Knowledge, KnownMapView};
+use crate::robot::RelayPolicy;
 use crate::wire::frame::CRC16;
+
+/// The version of this protocol, which a robot announces in [`FromRobot::Ready`]: a host
+/// talks only to a firmware of its own version (postcard bodies carry no field names, so a
+/// field added to a message changes its bytes). 2: [`Setup`] carries the relay policy and
+/// the radio's range, [`Sent`] the relay counters.
+pub const PROTOCOL: u8 = 2;
 
 /// The largest message body, bytes: a radio frame of the largest MTU with its envelope, or a
 /// 2-bit map of 1,024 cells.
@@ -93,6 +100,12 @@ pub struct Setup<'a> {
     pub expiry: u32,
     /// Zones on.
     pub zones: bool,
+    /// What the robot forwards of what it heard (docs/decentralized.md §15); postcard writes
+    /// it as its variant's index: 0 off, 1 deltas, 2 all.
+    pub relay: RelayPolicy,
+    /// The radio's rated range in Manhattan cells, which relays judge who may lack what by
+    /// (`None`: infinite, nothing is relayed).
+    pub comm_range: Option<u32>,
 }
 
 /// What a robot's planner says or asks.
@@ -101,6 +114,8 @@ pub enum FromRobot<'a> {
     /// At boot (the port is ready: nothing sent before it is heard) and after a setup: set
     /// up, with this capacity.
     Ready {
+        /// The protocol version it speaks ([`PROTOCOL`]).
+        protocol: u8,
         /// Cells the firmware holds at most.
         cells: u32,
         /// Robots it holds at most.
@@ -162,7 +177,8 @@ pub enum FromRobot<'a> {
     Summary(Summary),
 }
 
-/// A robot link's counters of what it sent (`robot::LinkStats`' first four).
+/// A robot link's counters of what it sent (`robot::LinkStats`' first four and its relay
+/// counters).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Sent {
     /// Frames sent.
@@ -173,6 +189,12 @@ pub struct Sent {
     pub cells: u32,
     /// Digests sent.
     pub digests: u32,
+    /// Relay messages sent.
+    pub relays: u32,
+    /// Cells carried by the relays sent (also in `cells`).
+    pub cells_relayed: u32,
+    /// Teammates' states forwarded in the relays sent.
+    pub states_relayed: u32,
 }
 
 /// What a robot made of a frame it heard (`robot::Heard` without its payload).
@@ -547,6 +569,50 @@ mod tests {
             ..Summary::default()
         });
         roundtrip(&s);
+    }
+
+    /// Protocol 2's setup carries the relay policy as its variant's index (0 off, 1 deltas,
+    /// 2 all, as docs/hil.md says) and the range, and survives the stream.
+    #[test]
+    fn the_setup_carries_the_relay_policy_and_range() {
+        let starts = [8u8, 0, 12, 0];
+        let setup = |relay, comm_range| Setup {
+            rows: 7,
+            cols: 7,
+            me: 1,
+            starts: &starts,
+            method: "nf",
+            lambda: 0.2,
+            view_range: 2,
+            round_limit: 0,
+            mtu: 64,
+            expiry: 10,
+            zones: false,
+            relay,
+            comm_range,
+        };
+        for (k, relay) in [RelayPolicy::Off, RelayPolicy::Deltas, RelayPolicy::All]
+            .into_iter()
+            .enumerate()
+        {
+            for range in [None, Some(3), Some(70_000)] {
+                let msg = ToRobot::Setup(setup(relay, range));
+                let mut wire = [0u8; MAX_ENCODED];
+                let n = encode(&msg, &mut wire).unwrap();
+                let mut rx = Decoder::<MAX_ENCODED>::new();
+                let got = wire[..n].iter().find_map(|&b| rx.feed(b)).unwrap();
+                assert_eq!(got, Ok(()));
+                assert_eq!(rx.message::<ToRobot>(), Ok(msg.clone()));
+                // The body ends with the policy's index and the range.
+                let body = postcard::to_slice(&msg, &mut [0u8; 64]).unwrap().to_vec();
+                let tail = match range {
+                    None => 1,
+                    Some(3) => 2,
+                    Some(_) => 4,
+                };
+                assert_eq!(body[body.len() - tail - 1], k as u8, "{relay:?} {range:?}");
+            }
+        }
     }
 
     #[test]

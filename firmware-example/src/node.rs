@@ -17,7 +17,7 @@ use embedded_io::{Read, Write};
 use heapless::Vec;
 use mazeswarm_core::grid::{Cell, Dims, Dir};
 use mazeswarm_core::methods::{CuNew, Nf};
-use mazeswarm_core::robot::{Heard, Link, Report, Robot, RobotConfig};
+use mazeswarm_core::robot::{Heard, Link, RelayPolicy, Report, Robot, RobotConfig};
 use mazeswarm_core::serial::{
     self, Decoder, FromRobot, HeardKind, Sent, SerialError, Setup, Summary, ToRobot,
 };
@@ -181,6 +181,7 @@ pub fn serve<P: Read + Write, T: Meter>(io: &mut P, meter: &mut T) -> PortError 
     // Announce the port: a host may only talk once the UART is set up (bytes that arrive
     // before are lost), so it waits for this.
     if let Err(e) = port.send(&FromRobot::Ready {
+        protocol: serial::PROTOCOL,
         cells: CELLS as u32,
         agents: AGENTS as u8,
     }) {
@@ -194,27 +195,34 @@ pub fn serve<P: Read + Write, T: Meter>(io: &mut P, meter: &mut T) -> PortError 
             }
         }
         have = false;
-        let outcome = match port.message() {
-            Ok(ToRobot::Setup(s)) => match Plan::of(&s) {
-                Ok(plan) => Ok(plan),
-                Err(why) => Err(why),
-            },
-            // Anything before a setup is answered with a refusal.
-            Ok(_) => Err("no setup yet"),
-            Err(_) => continue,
+        let Some(outcome) = method_of(&mut port) else {
+            continue;
         };
         let result = match outcome {
             Err(why) => port.send(&FromRobot::Failed(why)).map(|()| Next::Wait),
-            Ok(plan) => match plan.method {
-                Which::CuNew => session(&mut port, &plan, CuNew::new(plan.lambda)),
-                Which::Nf => session(&mut port, &plan, Nf),
-            },
+            Ok((Which::CuNew, lambda)) => session(&mut port, CuNew::new(lambda)),
+            Ok((Which::Nf, _)) => session(&mut port, Nf),
         };
         match result {
             Ok(Next::Setup) => have = true,
             Ok(Next::Wait) => {}
             Err(e) => return e,
         }
+    }
+}
+
+/// The method of the setup waiting in the decoder, and its lambda (`Err`: why the setup is
+/// refused; `None`: the message is no message). The setup is read into a [`Plan`] in this
+/// function's own frame, gone before the session starts: the session reads it again.
+#[inline(never)]
+fn method_of<P: Read + Write, T: Meter>(
+    port: &mut Port<'_, P, T>,
+) -> Option<Result<(Which, f64), &'static str>> {
+    match port.message() {
+        Ok(ToRobot::Setup(s)) => Some(Plan::of(&s).map(|p| (p.method, p.lambda))),
+        // Anything before a setup is answered with a refusal.
+        Ok(_) => Some(Err("no setup yet")),
+        Err(_) => None,
     }
 }
 
@@ -234,6 +242,8 @@ struct Plan {
     config: Config,
     mtu: usize,
     robot: RobotConfig,
+    relay: RelayPolicy,
+    comm_range: Option<u32>,
 }
 
 impl Plan {
@@ -276,37 +286,58 @@ impl Plan {
                 .with_round_limit((s.round_limit > 0).then_some(s.round_limit)),
             mtu: usize::from(s.mtu),
             robot: RobotConfig::with_expiry(s.expiry).with_zones(s.zones),
+            relay: s.relay,
+            comm_range: s.comm_range,
         })
     }
 }
 
+/// Sets `robot` and `link` up from the setup still waiting in the decoder (read again into a
+/// [`Plan`], in this function's frame only); `Err`: why it is refused.
+#[inline(never)]
+fn set_up<P: Read + Write, T: Meter, M: Method<AGENTS, Scratch>>(
+    port: &mut Port<'_, P, T>,
+    robot: &mut Robot<CELLS, AGENTS, M, Scratch>,
+    link: &mut Option<Link<AGENTS, WORDS>>,
+) -> Result<(), &'static str> {
+    let plan = match port.message() {
+        Ok(ToRobot::Setup(s)) => Plan::of(&s)?,
+        _ => return Err("no setup"),
+    };
+    robot
+        .reset(plan.dims, &plan.starts, plan.me, plan.config, plan.robot)
+        .map_err(|_| "the planner refused the setup")?;
+    *link = Link::new(plan.me, plan.starts.len(), plan.mtu, plan.dims);
+    let l = link.as_mut().ok_or("no radio link for this MTU")?;
+    l.set_relay(plan.relay, plan.comm_range);
+    Ok(())
+}
+
 /// One run: serves the robot's requests until the next setup (left in the decoder for
-/// [`serve`]) or a port failure.
+/// [`serve`]) or a port failure. Its frame holds the robot, its link and its inbox; each
+/// request is served in a function of its own (not inlined), so that the locals of one
+/// (a report, the packed map, the summary) are not on the stack under another's deepest
+/// calls (the catch-up's assignment; `robot.ram_total`).
 // Not inlined: each method's session has its own frame, and only one is live at a time.
 #[inline(never)]
 fn session<P: Read + Write, T: Meter, M: Method<AGENTS, Scratch>>(
     port: &mut Port<'_, P, T>,
-    plan: &Plan,
     method: M,
 ) -> Result<Next, PortError> {
     let refuse =
         |port: &mut Port<'_, P, T>, why| port.send(&FromRobot::Failed(why)).map(|()| Next::Wait);
-    // Built in place: no `Result` of a whole planner on the stack.
+    // Built in place: no `Result` of a whole planner or link on the stack.
     let mut robot: Robot<CELLS, AGENTS, M, Scratch> = Robot::idle(method);
-    if robot
-        .reset(plan.dims, &plan.starts, plan.me, plan.config, plan.robot)
-        .is_err()
-    {
-        return refuse(port, "the planner refused the setup");
+    let mut link = None;
+    if let Err(why) = set_up(port, &mut robot, &mut link) {
+        return refuse(port, why);
     }
-    let Some(mut link) =
-        Link::<AGENTS, WORDS>::new(plan.me, plan.starts.len(), plan.mtu, plan.dims)
-    else {
+    let Some(link) = link.as_mut() else {
         return refuse(port, "no radio link for this MTU");
     };
     let mut inbox = Inbox::new();
-    let mut map = [0u8; serial::packed_len(CELLS)];
     port.send(&FromRobot::Ready {
+        protocol: serial::PROTOCOL,
         cells: CELLS as u32,
         agents: AGENTS as u8,
     })?;
@@ -319,62 +350,14 @@ fn session<P: Read + Write, T: Meter, M: Method<AGENTS, Scratch>>(
         match msg {
             ToRobot::Setup(_) => return Ok(Next::Setup),
             ToRobot::Hear(frame) => {
-                let kind = match link.receive(frame, &mut robot) {
-                    Heard::Report(r) => match inbox.push(r) {
-                        Ok(()) => HeardKind::Report,
-                        Err(_) => HeardKind::InboxFull,
-                    },
-                    Heard::Learned(n) => HeardKind::Learned(n as u16),
-                    Heard::Nothing => HeardKind::Nothing,
-                    Heard::Dropped(_) => HeardKind::Dropped,
-                };
+                let kind = hear(frame, link, &mut robot, &mut inbox);
                 port.send(&FromRobot::Heard(kind))?;
             }
             ToRobot::Start | ToRobot::Act => {
                 let start = matches!(msg, ToRobot::Start);
-                let t0 = port.meter.ticks();
-                port.waited = 0;
-                let mut body = Body { port };
-                let report = if start {
-                    robot.start(&mut body).map(Some)
-                } else {
-                    robot.act(&mut body)
-                };
-                let report = report?;
-                let pending = link.has_pending(robot.map());
-                if report.is_some() || pending {
-                    let mut failed = Ok(());
-                    let sent = link.send(report.as_ref(), robot.map(), |f| {
-                        if failed.is_ok() {
-                            failed = port.send(&FromRobot::Send(f));
-                        }
-                    });
-                    failed?;
-                    if sent.is_err() {
-                        return refuse(port, "a frame could not be encoded");
-                    }
+                if let Err(why) = turn(port, &mut robot, link, start)? {
+                    return refuse(port, why);
                 }
-                // The turn's own work: its time less the waits for the other end's answers
-                // (the frames' sending is in it).
-                let ticks = port
-                    .meter
-                    .ticks()
-                    .saturating_sub(t0)
-                    .saturating_sub(port.waited);
-                let n = serial::pack_map(robot.map(), &mut map).unwrap_or(0);
-                let l = link.stats();
-                port.send(&FromRobot::Acted {
-                    sent: Sent {
-                        frames: l.frames_sent,
-                        bytes: l.bytes_sent,
-                        cells: l.cells_sent,
-                        digests: l.digests_sent,
-                    },
-                    acted: report.is_some_and(|r| !r.done),
-                    done: robot.is_done(),
-                    map: map.get(..n).unwrap_or(&[]),
-                    ticks: u32::try_from(ticks).unwrap_or(u32::MAX),
-                })?;
             }
             ToRobot::CatchUp => {
                 robot.catch_up(&inbox);
@@ -389,30 +372,150 @@ fn session<P: Read + Write, T: Meter, M: Method<AGENTS, Scratch>>(
                 let knows_all = robot.knows_all(&inbox);
                 port.send(&FromRobot::Status { pending, knows_all })?;
             }
-            ToRobot::Summary => {
-                let (s, l) = (robot.stats(), *link.stats());
-                let summary = Summary {
-                    rounds: robot.replica().rounds(),
-                    stop: robot.stop_reason().map_or(255, |r| r.code()),
-                    cycles_broken: robot.replica().cycles_broken(),
-                    lapses: s.lapses,
-                    bumps: s.bumps,
-                    frames_sent: l.frames_sent,
-                    bytes_sent: l.bytes_sent,
-                    cells_sent: l.cells_sent,
-                    digests_sent: l.digests_sent,
-                    serial_dropped: port.rx.dropped(),
-                    stack_used: port.meter.stack_used(),
-                    planner_bytes: core::mem::size_of::<Robot<CELLS, AGENTS, M, Scratch>>() as u32,
-                    link_bytes: core::mem::size_of::<Link<AGENTS, WORDS>>() as u32,
-                    inbox_bytes: core::mem::size_of::<Inbox>() as u32,
-                    calibration: port.meter.calibration(),
-                };
-                port.send(&FromRobot::Summary(summary))?;
-            }
+            ToRobot::Summary => summary(port, &robot, link)?,
             ToRobot::Sensed(_) | ToRobot::Drove(_) => {
                 port.send(&FromRobot::Failed("an answer to no question"))?;
             }
         }
     }
+}
+
+/// A radio frame heard: a report goes to the inbox, catch-up and relayed cells into the map.
+#[inline(never)]
+fn hear<M: Method<AGENTS, Scratch>>(
+    frame: &[u8],
+    link: &mut Link<AGENTS, WORDS>,
+    robot: &mut Robot<CELLS, AGENTS, M, Scratch>,
+    inbox: &mut Inbox,
+) -> HeardKind {
+    match link.receive(frame, robot) {
+        Heard::Report(r) => match inbox.push(r) {
+            Ok(()) => HeardKind::Report,
+            Err(_) => HeardKind::InboxFull,
+        },
+        Heard::Learned(n) => HeardKind::Learned(n as u16),
+        Heard::Nothing => HeardKind::Nothing,
+        Heard::Dropped(_) => HeardKind::Dropped,
+    }
+}
+
+/// The robot's start or turn ([`play`]) and its figures ([`acted`]); `Ok(Err(why))`: a
+/// frame could not be encoded. Each part has its own frame: the report and the frames' state
+/// of the one are not on the stack under the other, nor the packed map under the turn's
+/// deepest calls.
+fn turn<P: Read + Write, T: Meter, M: Method<AGENTS, Scratch>>(
+    port: &mut Port<'_, P, T>,
+    robot: &mut Robot<CELLS, AGENTS, M, Scratch>,
+    link: &mut Link<AGENTS, WORDS>,
+    start: bool,
+) -> Result<Result<(), &'static str>, PortError> {
+    let t0 = port.meter.ticks();
+    port.waited = 0;
+    let worked = match play(port, robot, link, start)? {
+        Ok(w) => w,
+        Err(why) => return Ok(Err(why)),
+    };
+    // The turn's own work: its time less the waits for the other end's answers (the
+    // frames' sending is in it).
+    let ticks = port
+        .meter
+        .ticks()
+        .saturating_sub(t0)
+        .saturating_sub(port.waited);
+    acted(port, robot, link, worked, ticks)?;
+    Ok(Ok(()))
+}
+
+/// The robot senses, moves and sends its frames through the port: its report and catch-up
+/// messages, then what it forwards of what it heard (relays on; docs/decentralized.md §15),
+/// as the host's robot does. True if it worked (sent a report and is not done).
+#[inline(never)]
+fn play<P: Read + Write, T: Meter, M: Method<AGENTS, Scratch>>(
+    port: &mut Port<'_, P, T>,
+    robot: &mut Robot<CELLS, AGENTS, M, Scratch>,
+    link: &mut Link<AGENTS, WORDS>,
+    start: bool,
+) -> Result<Result<bool, &'static str>, PortError> {
+    let mut body = Body { port };
+    let report = if start {
+        robot.start(&mut body).map(Some)
+    } else {
+        robot.act(&mut body)
+    };
+    let report = report?;
+    let pending = link.has_pending(robot.map());
+    if report.is_some() || pending {
+        let mut failed = Ok(());
+        let mut emit = |f: &[u8]| {
+            if failed.is_ok() {
+                failed = port.send(&FromRobot::Send(f));
+            }
+        };
+        let sent = link
+            .send(report.as_ref(), robot.map(), &mut emit)
+            .and_then(|()| link.send_relay(&*robot, &mut emit));
+        failed?;
+        if sent.is_err() {
+            return Ok(Err("a frame could not be encoded"));
+        }
+    }
+    Ok(Ok(report.is_some_and(|r| !r.done)))
+}
+
+/// The end of a turn: the robot's map (packed here, in this frame only), its link's
+/// counters and the turn's ticks.
+#[inline(never)]
+fn acted<P: Read + Write, T: Meter, M: Method<AGENTS, Scratch>>(
+    port: &mut Port<'_, P, T>,
+    robot: &Robot<CELLS, AGENTS, M, Scratch>,
+    link: &Link<AGENTS, WORDS>,
+    worked: bool,
+    ticks: u64,
+) -> Result<(), PortError> {
+    let mut map = [0u8; serial::packed_len(CELLS)];
+    let n = serial::pack_map(robot.map(), &mut map).unwrap_or(0);
+    let l = link.stats();
+    port.send(&FromRobot::Acted {
+        sent: Sent {
+            frames: l.frames_sent,
+            bytes: l.bytes_sent,
+            cells: l.cells_sent,
+            digests: l.digests_sent,
+            relays: l.relays_sent,
+            cells_relayed: l.cells_relayed,
+            states_relayed: l.states_relayed,
+        },
+        acted: worked,
+        done: robot.is_done(),
+        map: map.get(..n).unwrap_or(&[]),
+        ticks: u32::try_from(ticks).unwrap_or(u32::MAX),
+    })
+}
+
+/// The robot's figures at the end of a run.
+#[inline(never)]
+fn summary<P: Read + Write, T: Meter, M: Method<AGENTS, Scratch>>(
+    port: &mut Port<'_, P, T>,
+    robot: &Robot<CELLS, AGENTS, M, Scratch>,
+    link: &Link<AGENTS, WORDS>,
+) -> Result<(), PortError> {
+    let (s, l) = (robot.stats(), *link.stats());
+    let summary = Summary {
+        rounds: robot.replica().rounds(),
+        stop: robot.stop_reason().map_or(255, |r| r.code()),
+        cycles_broken: robot.replica().cycles_broken(),
+        lapses: s.lapses,
+        bumps: s.bumps,
+        frames_sent: l.frames_sent,
+        bytes_sent: l.bytes_sent,
+        cells_sent: l.cells_sent,
+        digests_sent: l.digests_sent,
+        serial_dropped: port.rx.dropped(),
+        stack_used: port.meter.stack_used(),
+        planner_bytes: core::mem::size_of::<Robot<CELLS, AGENTS, M, Scratch>>() as u32,
+        link_bytes: core::mem::size_of::<Link<AGENTS, WORDS>>() as u32,
+        inbox_bytes: core::mem::size_of::<Inbox>() as u32,
+        calibration: port.meter.calibration(),
+    };
+    port.send(&FromRobot::Summary(summary))
 }

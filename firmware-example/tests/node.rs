@@ -6,9 +6,12 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 
 use mazeswarm_core::grid::{Dir, Grid};
 use mazeswarm_core::methods::Nf;
-use mazeswarm_core::robot::{Robot, RobotConfig};
+use mazeswarm_core::robot::{Heard, Link, RelayPolicy, Report, Robot, RobotConfig};
 use mazeswarm_core::sense::free_run;
-use mazeswarm_core::serial::{Decoder, FromRobot, MAX_ENCODED, Setup, ToRobot, encode};
+use mazeswarm_core::serial::{
+    Decoder, FromRobot, HeardKind, MAX_ENCODED, Sent, Setup, ToRobot, encode,
+};
+use mazeswarm_core::wire::dirty_words;
 use mazeswarm_core::{Config, World};
 use mazeswarm_firmware_example::node::{Meter, PortError, serve};
 
@@ -80,9 +83,10 @@ enum Got {
     Failed(String),
     Look { from: u16, dir: u8, range: u8 },
     Drive { from: u16, dir: u8 },
-    Send,
+    Send(Vec<u8>),
     Caught { goal: u16 },
-    Acted { done: bool },
+    Acted { done: bool, sent: Sent },
+    Heard(HeardKind),
     Other(String),
 }
 
@@ -130,15 +134,26 @@ impl Host {
             FromRobot::Failed(w) => Got::Failed(w.to_owned()),
             FromRobot::Look { from, dir, range } => Got::Look { from, dir, range },
             FromRobot::Drive { from, dir } => Got::Drive { from, dir },
-            FromRobot::Send(_) => Got::Send,
+            FromRobot::Send(f) => Got::Send(f.to_vec()),
             FromRobot::Caught { goal, .. } => Got::Caught { goal },
-            FromRobot::Acted { done, .. } => Got::Acted { done },
+            FromRobot::Acted { done, sent, .. } => Got::Acted { done, sent },
+            FromRobot::Heard(k) => Got::Heard(k),
             other => Got::Other(format!("{other:?}")),
         }
     }
 
     /// Answers looks and drives from `world` for robot `me` until the turn is over.
     fn serve_turn<W: World>(&mut self, world: &mut W) -> bool {
+        self.serve_turn_sending(world, &mut Vec::new()).0
+    }
+
+    /// As [`serve_turn`](Self::serve_turn), keeping the frames the robot sends in `out`;
+    /// whether it is done, and its link's counters.
+    fn serve_turn_sending<W: World>(
+        &mut self,
+        world: &mut W,
+        out: &mut Vec<Vec<u8>>,
+    ) -> (bool, Sent) {
         loop {
             match self.recv() {
                 Got::Look { from, dir, range } => {
@@ -153,8 +168,8 @@ impl Host {
                         .is_ok();
                     self.send(&ToRobot::Drove(ok));
                 }
-                Got::Send => {}
-                Got::Acted { done } => return done,
+                Got::Send(f) => out.push(f),
+                Got::Acted { done, sent } => return (done, sent),
                 other => panic!("unexpected {other:?} during a turn"),
             }
         }
@@ -195,6 +210,8 @@ fn setup<'a>(starts: &'a [u8], method: &'a str) -> Setup<'a> {
         mtu: 64,
         expiry: 10,
         zones: false,
+        relay: RelayPolicy::Deltas,
+        comm_range: Some(3),
     }
 }
 
@@ -274,6 +291,123 @@ fn explores_alone_as_cores_robot_does() {
     }
     assert_eq!(fw_goals, goals, "the same goal at every turn");
     assert_eq!(world.at, robot.position(), "and the same end");
+}
+
+/// Three robots on a maze, every frame heard by everyone: the firmware, playing robot 1,
+/// sends the same frames as core's robot 1 with its link, relays included (with a range of
+/// 1 cell its robot believes every teammate lacks what the others said, so it forwards
+/// cells and, with `all`, states), and decides the same.
+#[test]
+fn relays_as_cores_link_does() {
+    for relay in [RelayPolicy::Deltas, RelayPolicy::All, RelayPolicy::Off] {
+        let d = world().dims();
+        let starts = [
+            d.cell(1, 1).unwrap(),
+            d.cell(3, 3).unwrap(),
+            d.cell(5, 5).unwrap(),
+        ];
+        let mut robots: Vec<Robot<49, 3, Nf>> = (0..3)
+            .map(|i| {
+                Robot::new(d, &starts, i, Nf, Config::default(), RobotConfig::default()).unwrap()
+            })
+            .collect();
+        let mut links: Vec<Link<3, { dirty_words(49) }>> = (0..3)
+            .map(|i| {
+                let mut l = Link::new(i, 3, 64, d).unwrap();
+                l.set_relay(relay, Some(1));
+                l
+            })
+            .collect();
+        let mut worlds: Vec<OneRobot> = starts
+            .iter()
+            .map(|&at| OneRobot { grid: world(), at })
+            .collect();
+        let mut fw_world = OneRobot {
+            grid: world(),
+            at: starts[1],
+        };
+        let mut inboxes: Vec<Vec<Report>> = vec![Vec::new(); 3];
+
+        let mut host = Host::new();
+        assert_eq!(host.recv(), Got::Ready);
+        let bytes: Vec<u8> = starts
+            .iter()
+            .flat_map(|c| (c.index() as u16).to_le_bytes())
+            .collect();
+        let mut s = setup(&bytes, "nf");
+        s.me = 1;
+        s.relay = relay;
+        s.comm_range = Some(1);
+        host.send(&ToRobot::Setup(s));
+        assert_eq!(host.recv(), Got::Ready);
+
+        let mut relays = 0;
+        for round in 0..60 {
+            for i in 0..3 {
+                // Core's robot i.
+                let mut out = Vec::new();
+                let rep = if round == 0 {
+                    Some(robots[i].start(&mut worlds[i]).unwrap())
+                } else {
+                    let inbox = std::mem::take(&mut inboxes[i]);
+                    robots[i].catch_up(&inbox);
+                    robots[i].act(&mut worlds[i]).unwrap()
+                };
+                if rep.is_some() || links[i].has_pending(robots[i].map()) {
+                    links[i]
+                        .send(rep.as_ref(), robots[i].map(), |f| out.push(f.to_vec()))
+                        .unwrap();
+                    links[i]
+                        .send_relay(&robots[i], |f| out.push(f.to_vec()))
+                        .unwrap();
+                }
+                if i == 1 {
+                    // The firmware's robot 1, asked the same.
+                    let mut fw_out = Vec::new();
+                    if round > 0 {
+                        host.send(&ToRobot::CatchUp);
+                        assert!(
+                            matches!(host.recv(), Got::Caught { goal } if goal == robots[1].goal().index() as u16)
+                        );
+                        host.send(&ToRobot::Act);
+                    } else {
+                        host.send(&ToRobot::Start);
+                    }
+                    let (_, sent) = host.serve_turn_sending(&mut fw_world, &mut fw_out);
+                    assert_eq!(
+                        fw_out, out,
+                        "{relay:?}: round {round}: other frames than core's"
+                    );
+                    let l = links[1].stats();
+                    assert_eq!(
+                        (sent.relays, sent.cells_relayed, sent.states_relayed),
+                        (l.relays_sent, l.cells_relayed, l.states_relayed)
+                    );
+                    relays = sent.relays;
+                }
+                for f in &out {
+                    for j in (0..3).filter(|&j| j != i) {
+                        if let Heard::Report(r) = links[j].receive(f, &mut robots[j]) {
+                            inboxes[j].push(r);
+                        }
+                        if j == 1 {
+                            host.send(&ToRobot::Hear(f));
+                            assert!(matches!(host.recv(), Got::Heard(_)));
+                        }
+                    }
+                }
+            }
+            if robots.iter().all(|r| r.is_done()) {
+                break;
+            }
+        }
+        assert_eq!(fw_world.at, robots[1].position(), "{relay:?}: the same end");
+        if relay == RelayPolicy::Off {
+            assert_eq!(relays, 0);
+        } else {
+            assert!(relays > 0, "{relay:?}: nothing relayed, nothing tested");
+        }
+    }
 }
 
 /// One robot's world for the firmware: the maze and where the robot is.

@@ -33,7 +33,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
 
 use crate::air::Comm;
-use crate::air::{Presume, Relay};
+use crate::air::Presume;
 use crate::node::{Node, NodeSummary, Took};
 use crate::sim::radio::Run;
 use crate::sim::{Maze, Planner, Record, RunResult, RunSpec, SimError};
@@ -167,14 +167,6 @@ pub fn run_hil(
             comm.presume.name()
         )));
     }
-    // With an infinite range no robot relays anything (nobody can lack what it heard), so a
-    // firmware without relays is the host's robot there.
-    if comm.relay != Relay::Off && comm.range.is_some() {
-        return Err(HilError::Spawn(format!(
-            "--relay {}: the robot firmware does not relay yet (its serial protocol has no setting for it); give --relay off",
-            comm.relay.name()
-        )));
-    }
     if let Some((k, _)) = faults.kill {
         if k >= starts.len() {
             return Err(HilError::Spawn(format!(
@@ -235,6 +227,8 @@ impl InTier for HilJob<'_> {
                 mtu: self.comm.mtu as u16,
                 expiry: self.comm.expiry.unwrap_or(DEFAULT_EXPIRY),
                 zones: self.comm.zones,
+                relay: self.comm.relay.policy(),
+                comm_range: self.comm.range,
             };
             node.setup(&setup)?;
             if self.faults.kill.is_some_and(|(k, _)| k == i) {
@@ -452,7 +446,13 @@ impl QemuNode {
     fn setup(&mut self, setup: &Setup<'_>) -> Result<(), HilError> {
         // The firmware announces its port once it is set up; bytes before would be lost.
         match self.recv()? {
-            FromRobot::Ready { .. } => {}
+            FromRobot::Ready { protocol, .. } if protocol == serial::PROTOCOL => {}
+            FromRobot::Ready { protocol, .. } => {
+                return Err(self.fail(format!(
+                    "its firmware speaks serial protocol {protocol}, this host {}: rebuild the firmware (cargo xtask hil does)",
+                    serial::PROTOCOL
+                )));
+            }
             other => {
                 let other = format!("{other:?}");
                 return Err(self.fail(format!("booted with {other}")));
@@ -518,6 +518,9 @@ impl QemuNode {
                         bytes_sent: sent.bytes,
                         cells_sent: sent.cells,
                         digests_sent: sent.digests,
+                        relays_sent: sent.relays,
+                        cells_relayed: sent.cells_relayed,
+                        states_relayed: sent.states_relayed,
                         ..self.sent
                     };
                     return Ok(acted);

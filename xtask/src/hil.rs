@@ -7,8 +7,11 @@
 //! mazes of each density, runs with limited range (one with loss, one line-of-sight), and
 //! the two faults through the real path — one robot's emulator killed mid-run (compared
 //! with `run --fail`), and garbage on one robot's serial line (compared with the run
-//! without it; the firmware must have dropped every burst). With `--robots`, `--method`,
-//! `--size`, `--obstacle-prob`, `--seed`, `--comm-range`, `--loss-prob`, `--mtu`: that one
+//! without it; the firmware must have dropped every burst). The runs with a limited range
+//! relay (docs/decentralized.md §15) with the default policy (`deltas`), one with `all` and
+//! one with `--relay off`; a run that relays must have relayed something, or its equality
+//! would not test the relays. With `--robots`, `--method`, `--size`, `--obstacle-prob`,
+//! `--seed`, `--comm-range`, `--comm-model`, `--loss-prob`, `--mtu`, `--relay`: that one
 //! case. `--bench` prints each robot's figures as a Markdown table.
 
 use std::path::Path;
@@ -30,6 +33,8 @@ struct Case {
     /// Flags for `run` only.
     run: Vec<String>,
     check: Check,
+    /// The run must have relayed something (`relays` > 0 in both lines).
+    relays: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,6 +57,12 @@ fn suite() -> Vec<Case> {
         hil: Vec::new(),
         run: Vec::new(),
         check: Check::Plain,
+        relays: false,
+    };
+    // A run with a limited range that must relay.
+    let relaying = |name: &str, f: &str| Case {
+        relays: true,
+        ..plain(name, f)
     };
     let mut cases = vec![
         plain(
@@ -70,13 +81,17 @@ fn suite() -> Vec<Case> {
             "cu_new p0.15 seed2 4 robots",
             "--method cu_new --obstacle-prob 0.15 --seed 2 --agents 4 --decentralized",
         ),
-        plain(
-            "cu_new p0.85 seed3 4 robots range 3 loss 0.1",
+        relaying(
+            "cu_new p0.85 seed3 4 robots range 3 loss 0.1 (relay deltas)",
             "--method cu_new --obstacle-prob 0.85 --seed 3 --agents 4 --comm-range 3 --loss-prob 0.1",
         ),
+        relaying(
+            "nf p0.15 seed3 3 robots range 4 los mtu 27 (relay all)",
+            "--method nf --obstacle-prob 0.15 --seed 3 --agents 3 --comm-range 4 --comm-model los --mtu 27 --relay all",
+        ),
         plain(
-            "nf p0.15 seed3 3 robots range 4 los mtu 27",
-            "--method nf --obstacle-prob 0.15 --seed 3 --agents 3 --comm-range 4 --comm-model los --mtu 27",
+            "cu_new p0.85 seed3 4 robots range 3 loss 0.1 (relay off)",
+            "--method cu_new --obstacle-prob 0.85 --seed 3 --agents 4 --comm-range 3 --loss-prob 0.1 --relay off",
         ),
     ];
     cases.push(Case {
@@ -85,6 +100,7 @@ fn suite() -> Vec<Case> {
         hil: flags("--kill 1@8"),
         run: flags("--fail 1@8"),
         check: Check::Killed,
+        relays: false,
     });
     cases.push(Case {
         name: "garbage on robot 0's line (range 3)".to_owned(),
@@ -92,6 +108,7 @@ fn suite() -> Vec<Case> {
         hil: flags("--garbage 0"),
         run: Vec::new(),
         check: Check::Garbage,
+        relays: false,
     });
     cases
 }
@@ -108,6 +125,7 @@ fn custom(args: &[String]) -> Result<Option<Case>, String> {
         ("--comm-model", "--comm-model"),
         ("--loss-prob", "--loss-prob"),
         ("--mtu", "--mtu"),
+        ("--relay", "--relay"),
     ];
     let mut f = vec!["--decentralized".to_owned()];
     let mut any = false;
@@ -118,7 +136,7 @@ fn custom(args: &[String]) -> Result<Option<Case>, String> {
         }
         let Some(&(_, to)) = known.iter().find(|(k, _)| k == a) else {
             return Err(format!(
-                "unknown flag {a:?} (hil takes --robots, --method, --size, --obstacle-prob, --seed, --comm-range, --comm-model, --loss-prob, --mtu, --bench)"
+                "unknown flag {a:?} (hil takes --robots, --method, --size, --obstacle-prob, --seed, --comm-range, --comm-model, --loss-prob, --mtu, --relay, --bench)"
             ));
         };
         let v = it.next().ok_or_else(|| format!("{a} needs a value"))?;
@@ -132,6 +150,7 @@ fn custom(args: &[String]) -> Result<Option<Case>, String> {
         hil: Vec::new(),
         run: Vec::new(),
         check: Check::Plain,
+        relays: false,
     }))
 }
 
@@ -178,10 +197,9 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
     for case in &cases {
         eprintln!("==> hil {}", case.name);
         let started = std::time::Instant::now();
-        // The robot firmware does not relay yet (docs/decentralized.md §15): both sides
-        // without relays.
-        let mut flags = case.flags.clone();
-        flags.extend(["--relay".to_owned(), "off".to_owned()]);
+        // Both sides with the case's relay policy (the radio's default, `deltas`, unless the
+        // case names one).
+        let flags = case.flags.clone();
         let mut hil_args = flags.clone();
         hil_args.extend(case.hil.iter().cloned());
         hil_args.push("--firmware".to_owned());
@@ -201,6 +219,12 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
                 "{}: differs from run: {}",
                 case.name,
                 diff.join("; ")
+            ));
+        }
+        if case.relays && h["relays"].as_u64().is_none_or(|n| n == 0) {
+            failures.push(format!(
+                "{}: no relay was sent ({}), so the run does not test the firmware's relays",
+                case.name, h["relays"]
             ));
         }
         let robots = h["hil"].as_array().cloned().unwrap_or_default();
@@ -234,12 +258,13 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
             }
         }
         eprintln!(
-            "    rounds {} cost {} stopped {} checksum {} frames {}: {} ({:.1} s)",
+            "    rounds {} cost {} stopped {} checksum {} frames {} relays {}: {} ({:.1} s)",
             h["rounds"],
             h["cost"],
             h["stopped"],
             h["trace_checksum"],
             h["comm_frames"],
+            h["relays"],
             if diff.is_empty() {
                 "equal to run"
             } else {

@@ -321,7 +321,8 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
         Ok(fig) => {
             let g = |k: &str| fig.get(k).copied().unwrap_or(0);
             println!(
-                "| robot (225 cells, up to 10 robots; its own planner, link and inbox, served over UART0; worst of 6 runs) | {} | {} | {} | **{}** | {} (+ link {}, inbox {}) | | | {} | none |",
+                "| robot (225 cells, up to 10 robots; its own planner, link and inbox, served over UART0; worst of {} runs) | {} | {} | {} | **{}** | {} (+ link {}, inbox {}) | | | {} | none |",
+                ROBOT_RUNS.len(),
                 g("robot.flash"),
                 g("robot.static_ram"),
                 g("robot.stack"),
@@ -410,8 +411,8 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
              # cu_new_64.ram_total <= 32768, cu_new_64.planner_ram <= 16384, robot.planner <= 2048,\n\
              # robot.ram_total <= 4096; cu_new, nf, cu_new_64, hedac and robot link no panic site.\n\
              # planner_ram is the planner's part of RAM: its size_of plus the deepest stack of its calls.\n\
-             # robot.stack is the deepest stack of any robot in six hardware-in-the-loop runs\n\
-             # (2, 6 and 10 robots at p 0.15 and 0.85).\n",
+             # robot.stack is the deepest stack of any robot in eight hardware-in-the-loop runs\n\
+             # (2, 6 and 10 robots at p 0.15 and 0.85 relaying deltas, 10 at both relaying all).\n",
         );
         for (k, v) in &figures {
             text.push_str(&format!("{k} = {v}\n"));
@@ -456,15 +457,18 @@ pub fn run(args: &[String]) -> Result<(), Failures> {
 }
 
 /// The hardware-in-the-loop runs the robot's RAM is measured in (robots, obstacle
-/// probability; cu_new, radio range 4): few and many robots (ten is a full roster and inbox)
-/// on both densities.
-const ROBOT_RUNS: [(usize, &str); 6] = [
-    (2, "0.15"),
-    (6, "0.15"),
-    (10, "0.15"),
-    (2, "0.85"),
-    (6, "0.85"),
-    (10, "0.85"),
+/// probability, relay policy; cu_new, radio range 4): few and many robots (ten is a full
+/// roster and inbox) on both densities with the default relays (`deltas`), and ten robots
+/// forwarding everything (`all`: the teammates' states too).
+const ROBOT_RUNS: [(usize, &str, &str); 8] = [
+    (2, "0.15", "deltas"),
+    (6, "0.15", "deltas"),
+    (10, "0.15", "deltas"),
+    (2, "0.85", "deltas"),
+    (6, "0.85", "deltas"),
+    (10, "0.85", "deltas"),
+    (10, "0.15", "all"),
+    (10, "0.85", "all"),
 ];
 
 /// The robot binary's figures: flash, static RAM and panic sites from its ELF, and the
@@ -482,22 +486,23 @@ fn measure_robot(dir: &Path, objdump: Option<&PathBuf>) -> Result<BTreeMap<Strin
     let host = crate::qemu::host_binary()?;
     // The worst of every configuration: each figure's largest over all of them.
     let mut worst = [0u64; 4];
-    for (robots, p) in ROBOT_RUNS {
+    for (robots, p, relay) in ROBOT_RUNS {
         let started = std::time::Instant::now();
         let out = output(
             Command::new(&host)
                 .args(["hil", "--json", "--method", "cu_new"])
                 .args(["--agents", &robots.to_string(), "--obstacle-prob", p])
-                .args(["--comm-range", "4", "--relay", "off", "--firmware"])
+                .args(["--comm-range", "4", "--relay", relay, "--firmware"])
                 .arg(&path),
         )?;
+        let run = format!("{robots} robots, p {p}, relay {relay}");
         let v: serde_json::Value = serde_json::from_str(out.trim())
-            .map_err(|e| format!("hil ({robots} robots, p {p}) printed no JSON: {e}"))?;
-        let fig =
-            robot_figures(&v, robots).map_err(|e| format!("hil ({robots} robots, p {p}): {e}"))?;
+            .map_err(|e| format!("hil ({run}) printed no JSON: {e}"))?;
+        let fig = robot_figures(&v, robots).map_err(|e| format!("hil ({run}): {e}"))?;
         eprintln!(
-            "    robot, {robots} robots at p {p}: stack {} B ({:.1} s)",
+            "    robot, {run}: stack {} B, {} relays ({:.1} s)",
             fig[0],
+            v["relays"],
             started.elapsed().as_secs_f64()
         );
         for (w, x) in worst.iter_mut().zip(fig) {

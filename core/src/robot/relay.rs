@@ -34,8 +34,11 @@ use super::{Mate, Standing};
 /// States one relay message carries at most.
 pub const MAX_STATES: usize = 8;
 
-/// What a robot forwards.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+/// What a robot forwards. On the serial line (`serial::Setup::relay`) it is its variant's
+/// index, in this order.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum RelayPolicy {
     /// Nothing: a robot repeats nothing it heard.
     #[default]
