@@ -111,8 +111,17 @@ pub struct RobotConfig {
     /// nearest to its start or to the start of a robot whose first view (round 0) it heard,
     /// as long as it has such cells to choose, then anywhere. With perfect communication
     /// every robot hears every first view before the first assignment, so zones change
-    /// nothing. Off by default.
+    /// nothing. Off by default. A robot uses zones only while they pay for its team's
+    /// density ([`zones_pay`]): not in large teams, whose zones are a few cells each
+    /// (docs/decentralized.md §17).
     pub zones: bool,
+    /// The robot goes on after a stop of its replica that the team planner would make with
+    /// the same news (`stuck`, `stalled` or `no_progress` with an exact view, for example two
+    /// robots in range that block each other's only way): it keeps exploring the unknown
+    /// cells it can reach, and the lower index yields (docs/decentralized.md §17). On by
+    /// default; a perfect radio turns it off, so that the robots decide exactly as the team
+    /// planner, stops included.
+    pub finish: bool,
 }
 
 impl Default for RobotConfig {
@@ -120,6 +129,7 @@ impl Default for RobotConfig {
         RobotConfig {
             expiry: DEFAULT_EXPIRY,
             zones: false,
+            finish: true,
         }
     }
 }
@@ -130,6 +140,7 @@ impl RobotConfig {
         RobotConfig {
             expiry: if expiry == 0 { 1 } else { expiry },
             zones: false,
+            finish: true,
         }
     }
 
@@ -137,6 +148,20 @@ impl RobotConfig {
     pub const fn with_zones(self, zones: bool) -> Self {
         RobotConfig { zones, ..self }
     }
+
+    /// These settings with [`finish`](Self::finish) on or off.
+    pub const fn with_finish(self, finish: bool) -> Self {
+        RobotConfig { finish, ..self }
+    }
+}
+
+/// Teams larger than this use no zones ([`RobotConfig::zones`], [`zones_pay`]).
+pub const ZONES_MAX_AGENTS: usize = 8;
+
+/// True if zones pay for a team of `agents` robots on a maze of `dims`: what a robot knows
+/// before it starts (docs/decentralized.md §17, chosen on pilot seeds).
+pub const fn zones_pay(_dims: Dims, agents: usize) -> bool {
+    agents <= ZONES_MAX_AGENTS
 }
 
 /// What a robot makes of a teammate.
@@ -215,7 +240,7 @@ pub struct Robot<const CELLS: usize, const AGENTS: usize, M, S: Width = u16> {
     end: End,
 }
 
-/// What a robot's endgame (docs/decentralized.md §16) keeps: 12 bytes.
+/// What a robot's endgame (docs/decentralized.md §16, §17) keeps: 16 bytes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct End {
     /// Teammates whose last reported cell it has gone to (bit `j`), given up as targets.
@@ -232,6 +257,8 @@ struct End {
     aim: u8,
     /// Turns spent on that aim (without learning a cell).
     turns: u16,
+    /// [`RobotConfig::finish`].
+    finish: bool,
 }
 
 /// [`End::aim`]: unknown cells.
@@ -368,6 +395,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
                 gave_up: false,
                 aim: PARK,
                 turns: 0,
+                finish: true,
             },
         }
     }
@@ -390,7 +418,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         }
         self.replan = self.replica.method().properties().replans_every_turn;
         self.replica.reset_blind(dims, starts, config)?;
-        if robot.zones {
+        if robot.zones && zones_pay(dims, starts.len()) {
             self.replica.set_zone(me);
         }
         if me >= starts.len() {
@@ -427,6 +455,7 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             gave_up: false,
             aim: PARK,
             turns: 0,
+            finish: robot.finish,
         };
         Ok(())
     }
@@ -565,8 +594,9 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
                     reason,
                     StopReason::Stuck | StopReason::Stalled | StopReason::NoProgress
                 );
-                if idle && !self.view_exact() && self.unknown_reachable() {
-                    // Stuck on what may be stale news of its teammates: it plans again.
+                if idle && (self.end.finish || !self.view_exact()) && self.unknown_reachable() {
+                    // Stuck on what may be stale news of its teammates, or on teammates in
+                    // its way that it hears (the team planner's own stop): it plans again.
                     self.phase = Phase::Endgame;
                     return self.endgame(world);
                 }
@@ -761,6 +791,13 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
             return Ok(Some(report));
         };
         self.end.parked = false;
+        // Two robots in each other's way, each hearing where the other stands: the one with
+        // the lower index yields, a step to a free side cell away from the other, once it
+        // has waited a turn (docs/decentralized.md §17).
+        let step = match self.yield_to(at, step, goal) {
+            Some(side) => side,
+            None => step,
+        };
         let radius = usize::from(self.view_range()) + 1;
         let before = Unknowns::around(self.replica.map(), at, radius);
         let held = self.replica.map().is_occupied(step) || step == goal && near;
@@ -794,6 +831,34 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         };
         self.round += 1;
         Ok(Some(report))
+    }
+
+    /// The side cell this robot steps to when its `step` toward `goal` is the cell of a
+    /// teammate with a higher index that it hears and it has waited behind it a turn: a free
+    /// neighbour no robot holds, not `step`, the farthest from that teammate (Manhattan, then
+    /// N, S, W, E). `None`: it does not yield (no such teammate, or no such cell).
+    fn yield_to(&self, at: Cell, step: Cell, goal: Cell) -> Option<Cell> {
+        if !self.end.finish || step == goal || self.end.waits == 0 {
+            return None;
+        }
+        let map = self.replica.map();
+        let dims = map.dims();
+        let me = self.me;
+        let (_, mate) = self.roster.iter().enumerate().find(|&(j, m)| {
+            j > me && m.standing != Standing::Lapsed && m.pos == step
+        })?;
+        let mut best: Option<(u32, Cell)> = None;
+        for d in Dir::NSWE {
+            let Some(x) = dims.step(at, d) else { continue };
+            if x == step || map.knowledge(x) != Knowledge::Free || map.is_occupied(x) {
+                continue;
+            }
+            let far = dims.manhattan(x, mate.pos);
+            if best.is_none_or(|(f, _)| far > f) {
+                best = Some((far, x));
+            }
+        }
+        best.map(|(_, x)| x)
     }
 
     fn report(&mut self, pos: Cell, learned: Patch, done: bool) -> Report {

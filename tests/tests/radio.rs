@@ -634,3 +634,33 @@ proptest! {
             all, d.comm.robot_stops);
     }
 }
+
+/// The deadlock left after the endgame (docs/decentralized.md §16, §17): seed 202, run 15
+/// of 15x15, p 0.85, 2 robots (cu_new, range `quarter` = 3, zones). Both robots stopped
+/// `stuck` in range of each other with 8 cells unknown: each one's only way to them ran
+/// through the other, which is the team planner's own stop with that news. Now they go on
+/// and the lower index yields; every robot's map ends complete.
+#[test]
+fn two_robots_that_block_each_other_in_range_both_finish() {
+    use mazeswarm_sim::sweep::{Group, maze_seed};
+    let g = Group {
+        size: 15,
+        p: 0.85,
+        agents: 2,
+    };
+    let s = maze_seed(202, &g, 15);
+    let (maze, starts) = Maze::generate(g.size, g.p, g.agents, s).unwrap();
+    let spec = spec(MethodKind::CuNew, s);
+    let comm = Comm {
+        zones: true,
+        ..Comm::range(Some(3))
+    };
+    let d = simulate_radio(&maze, &starts, &spec, comm).unwrap();
+    assert_eq!(d.run.stopped, StopReason::Explored, "{:?}", d.comm.robot_stops);
+    assert!(
+        d.comm.rounds_all_know.is_some_and(|a| a >= d.run.rounds),
+        "all know {:?}, stops {:?}",
+        d.comm.rounds_all_know,
+        d.comm.robot_stops
+    );
+}

@@ -337,7 +337,12 @@ impl<const C: usize> Run<'_, C> {
                 i,
                 make(),
                 self.config,
-                RobotConfig::with_expiry(expiry).with_zones(self.comm.zones),
+                // A perfect radio (no range, no loss) decides exactly as the team planner,
+                // stops included; any other goes on past the team planner's own stops
+                // (docs/decentralized.md §17).
+                RobotConfig::with_expiry(expiry)
+                    .with_zones(self.comm.zones)
+                    .with_finish(self.comm.range.is_some() || self.loss > 0.0),
             )?;
             let mut link = Link::new(i, n, self.comm.mtu, dims).ok_or_else(|| {
                 SimError::Radio(format!(

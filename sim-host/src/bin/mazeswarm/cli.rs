@@ -274,8 +274,9 @@ pub(crate) struct SweepArgs {
     /// goal, in the decentralized conditions (1..; default 10).
     #[arg(long, value_name = "ROUNDS", allow_negative_numbers = true, value_parser = clap::value_parser!(u32).range(1..))]
     pub(crate) claim_expiry: Option<u32>,
-    /// Zones in the decentralized conditions (see `run --zones`; only cu_new and nf read
-    /// them, so at least one of them must be among --methods).
+    /// Zones in the decentralized conditions, in teams of at most 8 robots (see `run
+    /// --zones`; only cu_new and nf read them, so at least one of them must be among
+    /// --methods). The paper2 preset has them.
     #[arg(long, conflicts_with = "no_zones")]
     pub(crate) zones: bool,
     /// No zones, even where the preset has them (`--preset paper2 --no-zones`).
@@ -467,6 +468,8 @@ pub(crate) struct CommArgs {
     pub(crate) claim_expiry: Option<u32>,
     /// Zones: while a robot has not heard some teammate, it chooses its goals among the cells
     /// nearest to the start of a robot it has heard (cu_new and nf); implies --decentralized.
+    /// Only in teams of at most 8 robots: a larger team's zones are a few cells each, and
+    /// cost rounds on the pilots (docs/decentralized.md §17); a larger team runs as without.
     #[arg(long)]
     pub(crate) zones: bool,
     /// Cells a robot is told that a teammate has probably seen, so that cu_new prefers the
