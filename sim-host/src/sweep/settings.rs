@@ -126,7 +126,7 @@ mod tests {
         // Nothing chosen: the preset unchanged.
         let all = narrow_preset(p2.clone(), &[], &[], None, &flag).unwrap();
         assert_eq!(all.variants, p2.variants);
-        assert_eq!((all.sizes, all.runs, all.runs_for(31)), (p2.sizes, 500, 7));
+        assert_eq!((&all.sizes, all.runs, all.runs_for(31)), (&p2.sizes, 500, 7));
     }
 
     #[test]
