@@ -155,20 +155,7 @@ pub struct Hedac<T, const CELLS: usize> {
     source: [T; CELLS],
     den: [T; CELLS],
     open: [bool; CELLS],
-    /// Per interior row below [`SPAN_ROWS`], the columns `[lo, hi)` that the last sweep
-    /// changed (`lo >= hi`: none); see [`sweep_changed`].
-    spans: [Span; SPAN_ROWS],
 }
-
-/// Columns `[lo, hi)` of one row; empty when `lo >= hi`.
-type Span = (u16, u16);
-
-/// An empty [`Span`].
-const EMPTY: Span = (0, 0);
-
-/// Rows whose changed columns are kept between sweeps (64 x 4 bytes); the rows of a taller
-/// map from here on are swept whole every time.
-pub const SPAN_ROWS: usize = 64;
 
 impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
     /// HEDAC with `alpha` and `iterations` sweeps per round, checked: alpha must be finite
@@ -196,7 +183,6 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
             source: [T::ZERO; CELLS],
             den: [T::ZERO; CELLS],
             open: [false; CELLS],
-            spans: [EMPTY; SPAN_ROWS],
         }
     }
 
@@ -249,11 +235,6 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
         if rows < 3 || cols < 3 {
             return;
         }
-        // Before the first sweep every interior row counts as changed (from nothing).
-        let whole: Span = (1, u16::try_from(cols - 1).unwrap_or(u16::MAX));
-        for (r, span) in self.spans.iter_mut().enumerate() {
-            *span = if r >= 1 && r + 1 < rows { whole } else { EMPTY };
-        }
         let mut it = 0;
         while it < self.iterations {
             let last = it + 1 == self.iterations;
@@ -262,29 +243,16 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
             } else {
                 (&self.b, &mut self.a)
             };
-            let changed = if last {
-                sweep(
-                    src,
-                    dst,
-                    &self.source,
-                    &self.den,
-                    &self.open,
-                    rows,
-                    cols,
-                    true,
-                )
-            } else {
-                sweep_changed(
-                    src,
-                    dst,
-                    &self.source,
-                    &self.den,
-                    &self.open,
-                    rows,
-                    cols,
-                    &mut self.spans,
-                )
-            };
+            let changed = sweep(
+                src,
+                dst,
+                &self.source,
+                &self.den,
+                &self.open,
+                rows,
+                cols,
+                last,
+            );
             self.u_in_a = !self.u_in_a;
             it = if settle && !changed && !last {
                 // Settled: skip to the last sweep.
@@ -294,155 +262,6 @@ impl<T: FieldNum, const CELLS: usize> Hedac<T, CELLS> {
             };
         }
     }
-}
-
-/// An intermediate Jacobi sweep (blocked cells kept at 0) that computes only the cells whose
-/// inputs the previous sweep changed, and records in `spans` what this one changes; returns
-/// whether it changed any cell.
-///
-/// `src` holds the field of sweep `k`, `dst` that of sweep `k - 1`, and `spans` the columns
-/// of each row that sweep `k` changed. A cell none of whose four neighbours and not itself
-/// changed in sweep `k` gets in sweep `k + 1` the value it had in sweep `k` (the same
-/// arithmetic on the same numbers), which is also its value in sweep `k - 1`, still in `dst`:
-/// it is left alone. So row `r` is computed over the union of the changed columns of rows
-/// `r - 1` and `r + 1` and those of row `r` widened by one column each side; computing a cell
-/// that did not need it gives its value all the same. The field is the full sweep's bit for
-/// bit. Rows from [`SPAN_ROWS`] on are computed whole.
-#[allow(
-    clippy::too_many_arguments,
-    reason = "one hot loop over the field's parts (see `sweep`)"
-)]
-#[inline(never)]
-fn sweep_changed<T: FieldNum>(
-    src: &[T],
-    dst: &mut [T],
-    source: &[T],
-    den: &[T],
-    open: &[bool],
-    rows: usize,
-    cols: usize,
-    spans: &mut [Span; SPAN_ROWS],
-) -> bool {
-    let len = src
-        .len()
-        .min(dst.len())
-        .min(source.len())
-        .min(den.len())
-        .min(open.len());
-    // The last interior row whose row below fits in the buffers (as in `sweep`).
-    let last_row = rows
-        .saturating_sub(2)
-        .min((len / cols.max(1)).saturating_sub(2));
-    let Ok(right) = u16::try_from(cols.saturating_sub(1)) else {
-        return false;
-    };
-    if last_row == 0 || right < 2 {
-        return false;
-    }
-    let whole: Span = (1, right);
-    // The span sweep k changed in row r (rows past the kept ones: all of it).
-    let kept = |spans: &[Span; SPAN_ROWS], r: usize| spans.get(r).copied().unwrap_or(whole);
-    let mut above = EMPTY;
-    let mut here = kept(spans, 1);
-    let mut any = false;
-    for r in 1..=last_row {
-        // The row below the last swept one never changes (the ring, or past the buffers).
-        let below = if r < last_row { kept(spans, r + 1) } else { EMPTY };
-        let mut lo = right;
-        let mut hi = 1;
-        for (a, b) in [above, (here.0.saturating_sub(1), here.1.saturating_add(1)), below] {
-            if a < b {
-                lo = lo.min(a);
-                hi = hi.max(b);
-            }
-        }
-        let (lo, hi) = (lo.max(1), hi.min(right));
-        let new = if lo < hi {
-            relax_row(src, dst, source, den, open, cols, r, lo, hi)
-        } else {
-            EMPTY
-        };
-        any |= new.0 < new.1;
-        if let Some(s) = spans.get_mut(r) {
-            *s = new;
-        }
-        above = here;
-        here = below;
-    }
-    any
-}
-
-/// Sweeps the columns `[lo, hi)` of interior row `r` (blocked cells to 0) and returns the
-/// columns it changed ([`EMPTY`] if none).
-#[allow(
-    clippy::too_many_arguments,
-    clippy::needless_range_loop,
-    reason = "one hot loop over the field's parts, indexed (see `sweep`)"
-)]
-#[expect(
-    clippy::indexing_slicing,
-    reason = "every slice is re-sliced to the loop's length m (checked) and indexed below m, \
-              as in `sweep`"
-)]
-#[inline(always)]
-fn relax_row<T: FieldNum>(
-    src: &[T],
-    dst: &mut [T],
-    source: &[T],
-    den: &[T],
-    open: &[bool],
-    cols: usize,
-    r: usize,
-    lo: u16,
-    hi: u16,
-) -> Span {
-    let start = r * cols + usize::from(lo);
-    let end = r * cols + usize::from(hi);
-    let (Some(w), Some(e), Some(n), Some(s), Some(mid)) = (
-        src.get(start - 1..end - 1),
-        src.get(start + 1..end + 1),
-        src.get(start - cols..end - cols),
-        src.get(start + cols..end + cols),
-        src.get(start..end),
-    ) else {
-        return EMPTY;
-    };
-    let (Some(out), Some(q), Some(d), Some(o)) = (
-        dst.get_mut(start..end),
-        source.get(start..end),
-        den.get(start..end),
-        open.get(start..end),
-    ) else {
-        return EMPTY;
-    };
-    let m = mid.len();
-    let (Some(w), Some(e), Some(n), Some(s), Some(q), Some(d), Some(o), Some(out)) = (
-        w.get(..m),
-        e.get(..m),
-        n.get(..m),
-        s.get(..m),
-        q.get(..m),
-        d.get(..m),
-        o.get(..m),
-        out.get_mut(..m),
-    ) else {
-        return EMPTY;
-    };
-    let mut changed = false;
-    for k in 0..m {
-        let u = w[k].add(e[k]).add(n[k]).add(s[k]).add(q[k]).div(d[k]);
-        let v = if o[k] { u } else { T::ZERO };
-        changed |= v != mid[k];
-        out[k] = v;
-    }
-    if !changed {
-        return EMPTY;
-    }
-    let differs = |k: &usize| out.get(*k) != mid.get(*k);
-    let first = (0..m).find(differs).unwrap_or(0);
-    let after = (0..m).rev().find(differs).map_or(m, |k| k + 1);
-    let at = |k: usize| lo.saturating_add(u16::try_from(k).unwrap_or(u16::MAX));
-    (at(first), at(after))
 }
 
 /// One Jacobi sweep over the interior: `dst = (W + E + N + S + source) / den`, summed in the
