@@ -352,7 +352,26 @@ fn spanning_tree<const CELLS: usize>(
         grid_bfs(grid, &mut s.dist, &mut s.queue, limit, |push| {
             for_each_viewpoint(grid, x, range, &mut *push)
         });
-        lower_keys(grid, range, s, IN_SET | IN_TREE, IN_SET);
+        // The keys left to lower are those of the terminals outside the tree: when they are
+        // fewer than the cells reached, each takes its distance to a viewpoint directly
+        // (`to_viewpoints`, what `lower_keys` computes from the other side: the same keys).
+        let left = k - s.terminals[..k]
+            .iter()
+            .filter(|&&t| s.flags[usize::from(t)] & IN_TREE != 0)
+            .count();
+        if left < s.queue.len() {
+            for &t in &s.terminals[..k] {
+                let i = usize::from(t);
+                if s.flags[i] & IN_TREE == 0 {
+                    let d = to_viewpoints(grid, Cell(t), range, &s.dist);
+                    if d < s.key[i] {
+                        s.key[i] = d;
+                    }
+                }
+            }
+        } else {
+            lower_keys(grid, range, s, IN_SET | IN_TREE, IN_SET);
+        }
     }
     for &t in &s.terminals[..k] {
         s.flags[usize::from(t)] &= !(IN_SET | IN_TREE);
