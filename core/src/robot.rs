@@ -844,9 +844,11 @@ impl<const CELLS: usize, const AGENTS: usize, M: Method<AGENTS, S>, S: Width>
         let map = self.replica.map();
         let dims = map.dims();
         let me = self.me;
-        let (_, mate) = self.roster.iter().enumerate().find(|&(j, m)| {
-            j > me && m.standing != Standing::Lapsed && m.pos == step
-        })?;
+        let (_, mate) = self
+            .roster
+            .iter()
+            .enumerate()
+            .find(|&(j, m)| j > me && m.standing != Standing::Lapsed && m.pos == step)?;
         let mut best: Option<(u32, Cell)> = None;
         for d in Dir::NSWE {
             let Some(x) = dims.step(at, d) else { continue };

@@ -339,8 +339,10 @@ mod tests {
         let mut g = grid();
         let d = g.dims();
         for range in 1..=3 {
-            let free: std::vec::Vec<Cell> =
-                d.cells().filter(|&c| g.terrain(c) == Terrain::Free).collect();
+            let free: std::vec::Vec<Cell> = d
+                .cells()
+                .filter(|&c| g.terrain(c) == Terrain::Free)
+                .collect();
             for at in free {
                 let mut sensed: KnownMap<49> = KnownMap::new(d).unwrap();
                 sense(&mut sensed, &mut g, 0, at, range).unwrap();

@@ -42,7 +42,9 @@ fn run() -> anyhow::Result<()> {
         return from_stdin(method);
     }
     let [method, side, p, agents, first, count] = a.as_slice() else {
-        anyhow::bail!("usage: p2_dump METHOD SIDE P AGENTS FIRST COUNT, or p2_dump METHOD - < runs.jsonl");
+        anyhow::bail!(
+            "usage: p2_dump METHOD SIDE P AGENTS FIRST COUNT, or p2_dump METHOD - < runs.jsonl"
+        );
     };
     let method = MethodKind::from_str(method).map_err(|_| anyhow::anyhow!("unknown method"))?;
     let side: usize = side.parse()?;

@@ -509,7 +509,11 @@ pub fn per_step(
     for a in agents {
         let _ = write!(md, " {a} |");
     }
-    let _ = writeln!(md, " all |\n|---|---:|{}---:|", "---:|".repeat(agents.len()));
+    let _ = writeln!(
+        md,
+        " all |\n|---|---:|{}---:|",
+        "---:|".repeat(agents.len())
+    );
     let mut cells = Vec::new();
     let mut total_steps = 0u64;
     for &m in methods {

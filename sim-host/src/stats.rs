@@ -684,7 +684,10 @@ mod tests {
         // Four tied 1s and a 2: W+ = 2.5 + 2.5 + 5 = 10, mean 7.5, variance 13.75 - 60 / 48
         // = 12.5, z = 0.707107, p = 0.479500. Signs reversed: z negated, p the same.
         let (z, p) = wilcoxon(&[-1.0, 1.0, -1.0, 1.0, 2.0]);
-        assert!((z - 0.707_107).abs() < 1e-5 && (p - 0.479_500).abs() < 1e-5, "{z} {p}");
+        assert!(
+            (z - 0.707_107).abs() < 1e-5 && (p - 0.479_500).abs() < 1e-5,
+            "{z} {p}"
+        );
         let (zr, pr) = wilcoxon(&[1.0, -1.0, 1.0, -1.0, -2.0]);
         assert!((zr + z).abs() < 1e-12 && (pr - p).abs() < 1e-12);
         // All zero: no evidence; none: undefined.

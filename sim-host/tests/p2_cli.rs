@@ -305,10 +305,15 @@ fn the_paper2_preset_writes_the_paired_comparison() {
         .nth(1)
         .expect("the section");
     assert!(
-        paired.trim_start().starts_with("cu_new is the only method of this sweep"),
+        paired
+            .trim_start()
+            .starts_with("cu_new is the only method of this sweep"),
         "{paired}"
     );
-    assert!(!report.contains("### rounds, all agent counts together"), "{report}");
+    assert!(
+        !report.contains("### rounds, all agent counts together"),
+        "{report}"
+    );
     // --model ours drops the preset's p2 runs.
     let _ = std::fs::remove_dir_all(&dir);
     let out = bin()
@@ -385,6 +390,9 @@ fn sweep_model_p2_adds_the_p2_condition_beside_ours() {
     }
     // Two methods: the paired tests against cu_new are not there (no cu_new), and the
     // note for a lone baseline is not either.
-    assert!(!report.contains("is the only method of this sweep"), "{report}");
+    assert!(
+        !report.contains("is the only method of this sweep"),
+        "{report}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -656,7 +656,12 @@ fn two_robots_that_block_each_other_in_range_both_finish() {
         ..Comm::range(Some(3))
     };
     let d = simulate_radio(&maze, &starts, &spec, comm).unwrap();
-    assert_eq!(d.run.stopped, StopReason::Explored, "{:?}", d.comm.robot_stops);
+    assert_eq!(
+        d.run.stopped,
+        StopReason::Explored,
+        "{:?}",
+        d.comm.robot_stops
+    );
     assert!(
         d.comm.rounds_all_know.is_some_and(|a| a >= d.run.rounds),
         "all know {:?}, stops {:?}",

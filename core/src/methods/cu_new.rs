@@ -340,7 +340,9 @@ mod tests {
             for start in dims.cells().filter(|&c| !map.is_wall(c)).step_by(3) {
                 let mut bfs = scratch.view();
                 bfs.run(map, start, Blocking::NoAgents, None);
-                let max = bfs.reached(0..bfs.reached_len()).map(|c| bfs.distance(c).unwrap());
+                let max = bfs
+                    .reached(0..bfs.reached_len())
+                    .map(|c| bfs.distance(c).unwrap());
                 for d in 0..=max.max().unwrap() {
                     let level: std::vec::Vec<Cell> = bfs
                         .reached(0..bfs.reached_len())
@@ -362,7 +364,8 @@ mod tests {
                     let two = merged_jgr::<2, u16>(&bfs, &dims, level.iter().copied(), d, value);
                     assert_eq!(&two[..], &own[..two.len()]);
                     // A goal not at `d` sums to 0, as a walk from it visits nothing.
-                    let off = merged_jgr::<2, u16>(&bfs, &dims, level.iter().copied(), d + 1, value);
+                    let off =
+                        merged_jgr::<2, u16>(&bfs, &dims, level.iter().copied(), d + 1, value);
                     assert!(off.iter().all(|&v| v == 0));
                     levels += usize::from(level.len() > 2);
                 }

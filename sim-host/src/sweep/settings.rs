@@ -33,7 +33,10 @@ pub fn narrow_preset(
 ) -> Result<SweepConfig, String> {
     for &m in methods {
         if !preset.variants.iter().any(|v| v.method == m) {
-            return Err(format!("{} {m}: the preset does not run it", name("methods")));
+            return Err(format!(
+                "{} {m}: the preset does not run it",
+                name("methods")
+            ));
         }
     }
     if !methods.is_empty() {
@@ -126,7 +129,10 @@ mod tests {
         // Nothing chosen: the preset unchanged.
         let all = narrow_preset(p2.clone(), &[], &[], None, &flag).unwrap();
         assert_eq!(all.variants, p2.variants);
-        assert_eq!((&all.sizes, all.runs, all.runs_for(31)), (&p2.sizes, 500, 7));
+        assert_eq!(
+            (&all.sizes, all.runs, all.runs_for(31)),
+            (&p2.sizes, 500, 7)
+        );
     }
 
     #[test]
@@ -135,8 +141,14 @@ mod tests {
         let e = narrow_preset(SweepConfig::paper2(), &[MethodKind::CuZone], &[], None, &py)
             .unwrap_err();
         assert_eq!(e, "methods cu_zone: the preset does not run it");
-        let e = narrow_preset(SweepConfig::lambda_study(), &[MethodKind::Nf], &[], None, &flag)
-            .unwrap_err();
+        let e = narrow_preset(
+            SweepConfig::lambda_study(),
+            &[MethodKind::Nf],
+            &[],
+            None,
+            &flag,
+        )
+        .unwrap_err();
         assert_eq!(e, "--methods nf: the preset does not run it");
         let e = narrow_preset(SweepConfig::paper(), &[], &[15, 31], None, &flag).unwrap_err();
         assert_eq!(e, "--sizes 31: the preset's sizes are 15");
@@ -151,7 +163,11 @@ mod tests {
         assert_eq!(p.faults.len(), 1);
         let mut p = SweepConfig::paper2();
         apply_model(&mut p, Some(Model::P2), &flag).unwrap();
-        assert_eq!(p.faults, SweepConfig::paper2().faults, "P2 is not added twice");
+        assert_eq!(
+            p.faults,
+            SweepConfig::paper2().faults,
+            "P2 is not added twice"
+        );
         let mut p = SweepConfig::paper();
         apply_model(&mut p, None, &flag).unwrap();
         assert!(p.faults.is_empty());

@@ -177,11 +177,13 @@ fn config(a: &SweepArgs) -> anyhow::Result<SweepConfig> {
             };
             // --methods and --sizes choose some of the preset's; --runs replaces its runs.
             let sizes: Vec<usize> = a.sizes.iter().map(|&s| usize::from(s)).collect();
-            settings::narrow_preset(p, &a.methods, &sizes, a.runs, &flag).map_err(anyhow::Error::msg)?
+            settings::narrow_preset(p, &a.methods, &sizes, a.runs, &flag)
+                .map_err(anyhow::Error::msg)?
         }
     };
     // The p2 model: the preset's (paper2), or --model's choice.
-    settings::apply_model(&mut protocol, a.model.map(Into::into), &flag).map_err(anyhow::Error::msg)?;
+    settings::apply_model(&mut protocol, a.model.map(Into::into), &flag)
+        .map_err(anyhow::Error::msg)?;
     let cfg = SweepConfig {
         variants: protocol.variants,
         sizes: protocol.sizes,
