@@ -682,10 +682,10 @@ mod tests {
         assert!((z - 1.898_851).abs() < 1e-5, "{z}");
         assert!((p - 0.057_584).abs() < 1e-5, "{p}");
         // Four tied 1s and a 2: W+ = 2.5 + 2.5 + 5 = 10, mean 7.5, variance 13.75 - 60 / 48
-        // = 12.5, z = 0.707107, p = 0.479500. Signs reversed: z negated, p the same.
+        // = 12.5, z = 2.5 / sqrt(12.5) = 1 / sqrt(2), p = 0.479500. Signs reversed: z negated, p the same.
         let (z, p) = wilcoxon(&[-1.0, 1.0, -1.0, 1.0, 2.0]);
         assert!(
-            (z - 0.707_107).abs() < 1e-5 && (p - 0.479_500).abs() < 1e-5,
+            (z - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12 && (p - 0.479_500).abs() < 1e-5,
             "{z} {p}"
         );
         let (zr, pr) = wilcoxon(&[1.0, -1.0, 1.0, -1.0, -2.0]);
