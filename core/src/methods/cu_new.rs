@@ -287,7 +287,6 @@ mod tests {
     use crate::search::Bfs;
     use crate::team::Team;
     use crate::team::team_from_ascii;
-    extern crate std;
 
     fn coords<const A: usize>(team: &Team<128, A>) -> Vec<(usize, usize), A> {
         let d = team.dims();
@@ -344,11 +343,11 @@ mod tests {
                     .reached(0..bfs.reached_len())
                     .map(|c| bfs.distance(c).unwrap());
                 for d in 0..=max.max().unwrap() {
-                    let level: std::vec::Vec<Cell> = bfs
+                    let level: Vec<Cell, 128> = bfs
                         .reached(0..bfs.reached_len())
                         .filter(|&c| bfs.distance(c) == Some(d))
                         .collect();
-                    let own: std::vec::Vec<u32> = level
+                    let own: Vec<u32, 128> = level
                         .iter()
                         .map(|&k| {
                             let mut sum = 0;
