@@ -201,21 +201,7 @@ pub fn unex(map: &KnownMapView, x: Cell, range: u8) -> u32 {
             1 => rays_closed::<1>(flags, i0, &deltas),
             2 => rays_closed::<2>(flags, i0, &deltas),
             3 => rays_closed::<3>(flags, i0, &deltas),
-            _ => {
-                let mut count = 0;
-                for delta in deltas {
-                    let mut i = i0;
-                    for _ in 0..range {
-                        i = i.wrapping_add(delta);
-                        let f = flags.get(i).copied().unwrap_or(WALL);
-                        if f & (WALL | AGENT) != 0 {
-                            break;
-                        }
-                        count += u32::from(f & KNOWN == 0);
-                    }
-                }
-                count
-            }
+            _ => rays_closed_steps(flags, i0, &deltas, usize::from(range)),
         };
     }
     let at = dims.coords(x);
@@ -238,13 +224,21 @@ pub fn unex(map: &KnownMapView, x: Cell, range: u8) -> u32 {
 }
 
 /// [`unex`]'s count on a closed ring from interior cell index `i0`, `R` steps along each of
-/// the eight index offsets `deltas`. A step that leaves the slice reads as a wall.
+/// the eight index offsets `deltas`: [`rays_closed_steps`] with a trip count fixed at
+/// compile time, so that the steps unroll.
 #[inline(always)]
 fn rays_closed<const R: usize>(flags: &[u8], i0: usize, deltas: &[usize; 8]) -> u32 {
+    rays_closed_steps(flags, i0, deltas, R)
+}
+
+/// [`unex`]'s count on a closed ring from interior cell index `i0`, `steps` steps along each
+/// of the eight index offsets `deltas`. A step that leaves the slice reads as a wall.
+#[inline(always)]
+fn rays_closed_steps(flags: &[u8], i0: usize, deltas: &[usize; 8], steps: usize) -> u32 {
     let mut count = 0;
     for &delta in deltas {
         let mut i = i0;
-        for _ in 0..R {
+        for _ in 0..steps {
             i = i.wrapping_add(delta);
             let f = flags.get(i).copied().unwrap_or(WALL);
             if f & (WALL | AGENT) != 0 {
@@ -281,7 +275,6 @@ mod tests {
     use super::*;
     use crate::map::Knowledge;
     use crate::map::KnownMap;
-    extern crate std;
 
     fn grid() -> Grid<49> {
         Grid::from_ascii("#######\n#.....#\n#.#...#\n#.....#\n#...#.#\n#.....#\n#######").unwrap()
@@ -339,7 +332,7 @@ mod tests {
         let mut g = grid();
         let d = g.dims();
         for range in 1..=3 {
-            let free: std::vec::Vec<Cell> = d
+            let free: heapless::Vec<Cell, 49> = d
                 .cells()
                 .filter(|&c| g.terrain(c) == Terrain::Free)
                 .collect();
