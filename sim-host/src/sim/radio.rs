@@ -485,6 +485,8 @@ impl<const C: usize> Run<'_, C> {
             }
             let before = truth.pos.clone();
             let mut acted = vec![false; n];
+            // Whether any frame went on the air this round.
+            let mut sent = false;
             for i in 0..n {
                 if dead[i] {
                     continue;
@@ -498,6 +500,7 @@ impl<const C: usize> Run<'_, C> {
                 let sent_before = nodes[i].link_stats();
                 // A robot in its endgame moves with final reports (docs/decentralized.md §16).
                 acted[i] = nodes[i].act(&mut truth, &mut frames)? || truth.pos[i] != before[i];
+                sent |= !frames.is_empty();
                 planning += t.elapsed().as_secs_f64();
                 let sent = (sent_before, nodes[i].link_stats());
                 air.carry(&truth_grid, i, &frames, sent, nodes, &truth.pos, &dead)?;
@@ -506,7 +509,11 @@ impl<const C: usize> Run<'_, C> {
                 if all_know.is_none() && knows_all(nodes, &dead)? {
                     all_know = Some(round);
                 }
-                if any_pending(nodes, &dead)? {
+                // A round in which nobody moved and nothing went on the air leaves every
+                // robot as it was: a message still pending then is one its link will never
+                // send (relayed cells heard before a robot's first catch-up, by a robot done
+                // at the start), and waiting for it would only run to the round limit.
+                if sent && any_pending(nodes, &dead)? {
                     // A round of messages only: the robots stand still, off the trace.
                     talk_rounds += 1;
                     continue;
